@@ -189,6 +189,14 @@ impl FswConfig {
             400.0,
             "0.0..=400.0",
         )?;
+        // Zero would never complete the maneuver; 10 deg/s is far beyond what the lateral
+        // loop follows (its attitude steps rise in 1.5-1.9 s).
+        positive(
+            "heading_change_rate_deg_s",
+            self.heading_change_rate_deg_s,
+            10.0,
+            "(0.0, 10.0]",
+        )?;
         if let Some(h) = self.heading_ref_deg {
             range("heading_ref_deg", h, -360.0, 360.0, "-360.0..=360.0")?;
         }
@@ -299,6 +307,12 @@ mod tests {
             .to_string()
             .contains("max_frame_gap_s"));
         c.max_frame_gap_s = 0.2;
+        for bad in [0.0, -0.1, 10.5, f64::NAN] {
+            c.heading_change_rate_deg_s = bad;
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.contains("heading_change_rate_deg_s") && e.contains("(0.0, 10.0]"), "{e}");
+        }
+        c.heading_change_rate_deg_s = 0.1;
         c.limits.gyro_max_rad_s = f64::NAN;
         assert!(c
             .validate()

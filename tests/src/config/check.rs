@@ -27,9 +27,7 @@ pub fn in_range(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), C
         Err(CheckError::new(
             key,
             v,
-            &format!("allowed {lo} ..= {hi} {unit}")
-                .trim_end()
-                .to_string(),
+            format!("allowed {lo} ..= {hi} {unit}").trim_end(),
         ))
     }
 }

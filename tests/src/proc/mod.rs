@@ -50,7 +50,7 @@ pub fn poll_until<T>(deadline_ns: u64, mut poll: impl FnMut() -> Option<T>) -> O
             return Some(v);
         }
         spins = spins.wrapping_add(1);
-        if spins % 64 == 0 {
+        if spins.is_multiple_of(64) {
             if monotonic_ns() >= deadline_ns || stop_requested() {
                 return None;
             }
