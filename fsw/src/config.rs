@@ -310,7 +310,10 @@ mod tests {
         for bad in [0.0, -0.1, 10.5, f64::NAN] {
             c.heading_change_rate_deg_s = bad;
             let e = c.validate().unwrap_err().to_string();
-            assert!(e.contains("heading_change_rate_deg_s") && e.contains("(0.0, 10.0]"), "{e}");
+            assert!(
+                e.contains("heading_change_rate_deg_s") && e.contains("(0.0, 10.0]"),
+                "{e}"
+            );
         }
         c.heading_change_rate_deg_s = 0.1;
         c.limits.gyro_max_rad_s = f64::NAN;
