@@ -1,7 +1,9 @@
 //! `flight.mcap` opened by a third-party reader: Python `mcap` + `mcap-ros2-support` from PyPI
 //! (venv cached under `$HOME/.cache/zulu/` by `tests/python/setup_venv.sh`) decode every
-//! message of a `zulu fly` run from its ros2msg schema and CDR bytes; the counts per channel
-//! must match the run's records and the decoded values the flown ones.
+//! message of a `zulu fly` run from its ros2msg schema and CDR bytes; every bus topic must
+//! have its channel, the counts per channel must match the run's records (checked here and,
+//! independently, by `read_mcap.py` given the run directory) and the decoded values the
+//! flown ones.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -62,6 +64,7 @@ fn python_mcap_ros2_decodes_every_message_of_a_run() {
     let read = Command::new(venv.join("bin/python"))
         .arg(root.join("python/read_mcap.py"))
         .arg(dir.join("flight.mcap"))
+        .arg(&dir)
         .output()
         .unwrap();
     assert!(
@@ -71,23 +74,56 @@ fn python_mcap_ros2_decodes_every_message_of_a_run() {
     );
     let got: serde_json::Value = serde_json::from_slice(&read.stdout).unwrap();
 
-    let truth = record_rows(&dir.join("plant_truth.csv"));
-    let fsw = record_rows(&dir.join("fsw_record.csv"));
-    assert_eq!(truth, 2000, "20 s at 100 Hz");
-    let counts = &got["counts"];
-    assert_eq!(counts["/zulu/plant_truth"], truth, "{got}");
-    assert_eq!(counts["/zulu/actuator_command"], fsw, "{got}");
-    assert_eq!(counts["/zulu/fsw_telemetry"], fsw, "{got}");
-    let topics_written = counts.as_object().unwrap().len();
-    let topics_recorded = ["plant_sensors.csv", "fsw_health.csv", "plant_health.csv"]
-        .iter()
-        .filter(|f| dir.join(f).is_file())
-        .count()
-        + 3;
     assert_eq!(
-        topics_written, topics_recorded,
-        "one channel per recorded topic: {got}"
+        got["mismatches"],
+        serde_json::json!([]),
+        "read_mcap.py: {got}"
     );
+
+    // Every bus topic, its record file and the rows it must hold in this 20 s run.
+    let truth = record_rows(&dir.join("plant_truth.csv"));
+    assert_eq!(truth, 2000, "20 s at 100 Hz");
+    let heartbeats = |file: &str| record_rows(&dir.join(file));
+    let expected = [
+        (
+            "/zulu/sensor_frame",
+            record_rows(&dir.join("plant_sensors.csv")),
+        ),
+        (
+            "/zulu/actuator_command",
+            record_rows(&dir.join("fsw_record.csv")),
+        ),
+        (
+            "/zulu/fsw_telemetry",
+            record_rows(&dir.join("fsw_record.csv")),
+        ),
+        ("/zulu/plant_truth", truth),
+        ("/zulu/fsw/health", heartbeats("fsw_health.csv")),
+        ("/zulu/plant/health", heartbeats("plant_health.csv")),
+    ];
+    let counts = got["counts"].as_object().unwrap();
+    for (topic, rows) in expected {
+        assert_eq!(
+            counts.get(topic).and_then(|c| c.as_u64()),
+            Some(rows),
+            "{topic}: channel missing or its count differs from the record ({rows} rows): {got}"
+        );
+    }
+    assert_eq!(
+        counts.len(),
+        expected.len(),
+        "one channel per bus topic: {got}"
+    );
+    // Lockstep: one sensor frame per truth sample and per command; a heartbeat every
+    // `run.health_period_frames` (10) frames plus the final one.
+    assert_eq!(expected[0].1, truth, "one SensorFrame per frame");
+    assert_eq!(expected[1].1, truth, "one ActuatorCommand per frame");
+    for (topic, rows) in &expected[4..] {
+        assert!(
+            (truth / 10..=truth / 10 + 2).contains(rows),
+            "{topic}: {rows} heartbeats in {truth} frames"
+        );
+    }
     for (topic, enc) in got["encodings"].as_object().unwrap() {
         assert_eq!(enc[1], "ros2msg", "{topic}");
         assert_eq!(enc[2], "cdr", "{topic}");
@@ -117,4 +153,19 @@ fn python_mcap_ros2_decodes_every_message_of_a_run() {
     assert_eq!(cmd["ignite_stage1"], true, "{cmd}");
     assert_eq!(cmd["cutoff"], false, "{cmd}");
     assert_eq!(cmd["phase"], 2, "stage1 at 20 s: {cmd}");
+    let frame = &got["last"]["/zulu/sensor_frame"];
+    assert_eq!(frame["seq"], truth - 1, "{frame}");
+    assert_eq!(frame["stage"], 1, "{frame}");
+    let nav_alt: f64 = last_cell(&dir.join("plant_sensors.csv"), "nav_alt_ft")
+        .parse()
+        .unwrap();
+    assert_eq!(
+        frame["nav_alt_ft"].as_f64().unwrap().to_bits(),
+        nav_alt.to_bits()
+    );
+    // The last heartbeat of each process says it finished.
+    assert_eq!(got["last"]["/zulu/fsw/health"]["state"], 4, "{got}");
+    assert_eq!(got["last"]["/zulu/fsw/health"]["node"], 1, "{got}");
+    assert_eq!(got["last"]["/zulu/plant/health"]["state"], 4, "{got}");
+    assert_eq!(got["last"]["/zulu/plant/health"]["node"], 2, "{got}");
 }

@@ -264,10 +264,27 @@ mod mcap_readback {
             counts.insert(ch.topic.clone(), stats.channel_message_counts[id]);
         }
         let truth_rows = rows(&n.dir.join("plant_truth.csv")) as u64;
-        let fsw_rows = rows(&n.dir.join("fsw_record.csv")) as u64;
-        assert_eq!(counts["/zulu/plant_truth"], truth_rows);
-        assert_eq!(counts["/zulu/actuator_command"], fsw_rows);
-        assert_eq!(counts["/zulu/fsw_telemetry"], fsw_rows);
+        // Every bus topic has its channel, one message per row of the record of its sender.
+        for (topic, file) in [
+            ("/zulu/sensor_frame", "plant_sensors.csv"),
+            ("/zulu/actuator_command", "fsw_record.csv"),
+            ("/zulu/fsw_telemetry", "fsw_record.csv"),
+            ("/zulu/plant_truth", "plant_truth.csv"),
+            ("/zulu/fsw/health", "fsw_health.csv"),
+            ("/zulu/plant/health", "plant_health.csv"),
+        ] {
+            let recorded = rows(&n.dir.join(file)) as u64;
+            assert_eq!(
+                counts.get(topic),
+                Some(&recorded),
+                "{topic}: channel missing or not one message per row of {file}: {counts:?}"
+            );
+        }
+        assert_eq!(counts.len(), 6, "one channel per bus topic: {counts:?}");
+        assert_eq!(
+            counts["/zulu/sensor_frame"], truth_rows,
+            "a frame per truth"
+        );
         assert_eq!(
             truth_rows as usize,
             n.table.len(),

@@ -27,6 +27,8 @@ pub struct FswStats {
     /// Real time: releases that passed while a cycle overran (never silent).
     pub missed_releases: u64,
     pub records_dropped: u64,
+    /// Heartbeats the health recorder could not take (real time only; lockstep waits).
+    pub health_records_dropped: u64,
     pub max_cycle_time_ns: u64,
     pub end_reason: String,
     pub rt: RtStatus,
@@ -114,6 +116,8 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let lossless = lc.mode == Mode::Lockstep;
     let mut rec = RecordSink::<FswRecord>::spawn(&out.join("fsw_record.csv"), 4096, lossless)
         .map_err(|e| format!("fsw: cannot record into {}: {e}", out.display()))?;
+    let mut health_rec = RecordSink::<Health>::spawn(&out.join("fsw_health.csv"), 256, lossless)
+        .map_err(|e| format!("fsw: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
             RecordSink::<FswTiming>::spawn(&out.join("fsw_timing.csv"), 4096, false)
@@ -264,6 +268,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         };
         if let Some(h) = health.tick(k, last_stamp, state, peer) {
             health_pub.publish(&h).map_err(bus)?;
+            health_rec.push(h);
         }
         let end_ns = monotonic_ns();
         let mut overrun = false;
@@ -296,9 +301,14 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let bye = health.tick(k, last_stamp, NodeState::Finished, PeerStats::default());
     if let Some(h) = bye {
         health_pub.publish(&h).map_err(bus)?;
+        health_rec.push(h);
     }
+    stats.health_records_dropped = health_rec.dropped();
     log.finish();
     rec.finish().map_err(|e| format!("fsw: record: {e}"))?;
+    health_rec
+        .finish()
+        .map_err(|e| format!("fsw: health record: {e}"))?;
     if let Some(t) = timing_rec {
         t.finish().map_err(|e| format!("fsw: timing record: {e}"))?;
     }

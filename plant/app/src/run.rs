@@ -34,6 +34,9 @@ pub struct PlantStats {
     pub end_time_s: f64,
     pub end_reason: String,
     pub truth_records_dropped: u64,
+    /// Sensor frames / heartbeats the recorders could not take (real time only; lockstep waits).
+    pub sensor_records_dropped: u64,
+    pub health_records_dropped: u64,
     /// Truth samples the ROS 2 monitor could not take (its queue was full).
     pub monitor_dropped: u64,
     pub rt: RtStatus,
@@ -120,6 +123,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut truth_rec =
         RecordSink::<PlantTruth>::spawn(&out.join("plant_truth.csv"), 4096, lossless)
             .map_err(|e| format!("plant: cannot record into {}: {e}", out.display()))?;
+    // Every other message the plant sends, for flight.mcap (one record file per topic).
+    let mut sensor_rec =
+        RecordSink::<SensorFrame>::spawn(&out.join("plant_sensors.csv"), 4096, lossless)
+            .map_err(|e| format!("plant: cannot record sensors: {e}"))?;
+    let mut health_rec = RecordSink::<Health>::spawn(&out.join("plant_health.csv"), 256, lossless)
+        .map_err(|e| format!("plant: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
             RecordSink::<PlantTiming>::spawn(&out.join("plant_timing.csv"), 4096, false)
@@ -147,6 +156,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         ep.sensors.publish(&frame).map_err(bus)?;
         let published_ns = monotonic_ns();
         ep.truth.publish(&truth).map_err(bus)?;
+        sensor_rec.push(frame);
         truth_rec.push(truth);
         if let Some(t) = tap.as_mut() {
             t.push(truth);
@@ -207,6 +217,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                     // the flight depend on wall-clock stalls): it says the FSW is lost and
                     // offers frame k again, so a restarted FSW, which never saw it, picks up.
                     ep.sensors.publish(&frame).map_err(bus)?;
+                    sensor_rec.push(frame);
                 }
             },
             Mode::Realtime => {
@@ -280,6 +291,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         };
         if let Some(h) = health.tick(k, frame.stamp, state, peer) {
             ep.health.publish(&h).map_err(bus)?;
+            health_rec.push(h);
         }
 
         model
@@ -306,19 +318,24 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     stats.peer_timeouts = watch.timeouts;
     stats.peer_recoveries = watch.recoveries;
     stats.truth_records_dropped = truth_rec.dropped();
+    stats.sensor_records_dropped = sensor_rec.dropped();
     stats.monitor_dropped = tap.as_ref().map_or(0, |t| t.dropped());
 
-    // Tell the FSW the flight is over and give it a moment to read it.
-    let finished = Health {
-        node: NodeId::Plant as u8,
-        state: NodeState::Finished as u8,
-        monotonic_ns: monotonic_ns(),
+    // Tell the FSW the flight is over and give it a moment to read it. A state change, so
+    // the reporter always sends it, numbered and stamped after the last heartbeat.
+    let peer = PeerStats {
         peer_last_seq: last_accepted.unwrap_or(0),
         frames_received: stats.commands_accepted,
         frames_rejected: stats.rejected_total,
-        ..Default::default()
+        peer_timeouts: watch.timeouts,
+        peer_recoveries: watch.recoveries,
     };
-    ep.health.publish(&finished).map_err(bus)?;
+    let finished = health.tick(k, model.truth().stamp, NodeState::Finished, peer);
+    if let Some(h) = finished {
+        ep.health.publish(&h).map_err(bus)?;
+        health_rec.push(h);
+    }
+    stats.health_records_dropped = health_rec.dropped();
     let deadline = monotonic_ns() + 1_000_000_000;
     let _ = poll_until(deadline, || match ep.fsw_health.try_recv() {
         Ok(Some(h)) if h.state == NodeState::Finished as u8 => Some(()),
@@ -330,6 +347,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     truth_rec
         .finish()
         .map_err(|e| format!("plant: truth record: {e}"))?;
+    sensor_rec
+        .finish()
+        .map_err(|e| format!("plant: sensor record: {e}"))?;
+    health_rec
+        .finish()
+        .map_err(|e| format!("plant: health record: {e}"))?;
     if let Some(t) = timing_rec {
         t.finish()
             .map_err(|e| format!("plant: timing record: {e}"))?;

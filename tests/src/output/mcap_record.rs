@@ -67,9 +67,9 @@ pub struct RecordSource {
     pub prefix: &'static str,
 }
 
-/// Every bus topic and the record that holds it. `sensor_frame` and the two health topics are
-/// not recorded by the processes yet (see `docs/flight_records.md`): their files are read when
-/// present and reported as missing otherwise.
+/// Every bus topic and the record that holds it (the processes record each message they
+/// send, `plant/app/src/run.rs`, `fsw/app/src/run.rs`). A run without one of these files has
+/// lost a channel: [`write_mcap`] fails rather than write a file that silently lacks it.
 pub const SOURCES: [RecordSource; 6] = [
     RecordSource {
         topic: Topic::SensorFrame,
@@ -111,8 +111,6 @@ type Encoded = (u64, u32, Vec<u8>);
 pub struct McapReport {
     /// Messages per channel (ROS topic name).
     pub messages: BTreeMap<String, u64>,
-    /// Topics whose record file is not in the run directory.
-    pub not_recorded: Vec<String>,
     pub bytes: u64,
 }
 
@@ -152,12 +150,16 @@ fn read_source<T: BusMessage>(
     Ok(out)
 }
 
-fn source_messages(dir: &Path, src: &RecordSource) -> Result<Option<Vec<Encoded>>, String> {
+fn source_messages(dir: &Path, src: &RecordSource) -> Result<Vec<Encoded>, String> {
     let path = dir.join(src.file);
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(None);
-    };
-    let msgs = match src.topic {
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "no record of {} ({}): {e}",
+            ros_topic(src.topic),
+            path.display()
+        )
+    })?;
+    match src.topic {
         Topic::SensorFrame => read_source::<SensorFrame>(&text, src.prefix, |m| (m.stamp, m.seq)),
         Topic::ActuatorCommand => {
             read_source::<ActuatorCommand>(&text, src.prefix, |m| (m.stamp, m.seq))
@@ -168,8 +170,7 @@ fn source_messages(dir: &Path, src: &RecordSource) -> Result<Option<Vec<Encoded>
             read_source::<Health>(&text, src.prefix, |m| (m.stamp, m.seq))
         }
     }
-    .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(Some(msgs))
+    .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn schema_of(topic: Topic) -> (&'static str, String) {
@@ -195,10 +196,7 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
     let mut pending: Vec<Pending> = Vec::new();
     for (order, src) in SOURCES.iter().enumerate() {
         let topic = ros_topic(src.topic);
-        let Some(msgs) = source_messages(dir, src)? else {
-            report.not_recorded.push(topic);
-            continue;
-        };
+        let msgs = source_messages(dir, src)?;
         let (type_name, schema) = schema_of(src.topic);
         let schema_id = w
             .add_schema(type_name, "ros2msg", schema.as_bytes())
@@ -247,6 +245,97 @@ mod tests {
         for t in Topic::ALL {
             assert!(!schema_of(t).1.starts_with('\n'), "{t:?} has a .msg text");
         }
+    }
+
+    /// Writes `n` rows of `msg` (seq 0..n) into `dir/file` as a process records them.
+    fn record<T: BusMessage + serde::Serialize + Send + 'static>(
+        dir: &Path,
+        file: &str,
+        n: u64,
+        msg: impl Fn(u64) -> T,
+    ) {
+        let mut sink = crate::record::RecordSink::<T>::spawn(&dir.join(file), 16, true).unwrap();
+        for k in 0..n {
+            assert!(sink.push(msg(k)));
+        }
+        assert_eq!(sink.finish().unwrap(), n);
+    }
+
+    #[test]
+    fn every_topic_has_a_channel_and_a_missing_record_fails() {
+        assert_eq!(SOURCES.len(), Topic::ALL.len());
+        for t in Topic::ALL {
+            assert_eq!(
+                SOURCES.iter().filter(|s| s.topic == t).count(),
+                1,
+                "{t:?} has one record source"
+            );
+        }
+        let dir = std::env::temp_dir().join(format!("zulu_mcap_sources_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
+        record(&dir, "plant_sensors.csv", 5, |k| SensorFrame {
+            seq: k,
+            stamp: stamp(k),
+            ..Default::default()
+        });
+        record(&dir, "plant_truth.csv", 5, |k| PlantTruth {
+            seq: k,
+            stamp: stamp(k),
+            ..Default::default()
+        });
+        #[derive(Serialize)]
+        struct FswRow {
+            telemetry: FswTelemetry,
+            command: ActuatorCommand,
+        }
+        // Not a bus message itself: the FSW's record row pairs the two it sends each cycle.
+        {
+            let path = dir.join("fsw_record.csv");
+            let row = |k: u64| FswRow {
+                telemetry: FswTelemetry {
+                    seq: k,
+                    stamp: stamp(k),
+                    ..Default::default()
+                },
+                command: ActuatorCommand {
+                    seq: k,
+                    stamp: stamp(k),
+                    ..Default::default()
+                },
+            };
+            let mut text = crate::record_row::row_names(&row(0)).unwrap().join(",") + "\n";
+            for k in 0..5 {
+                crate::record_row::write_row(&row(k), &mut text).unwrap();
+                text.push('\n');
+            }
+            std::fs::write(path, text).unwrap();
+        }
+        for file in ["fsw_health.csv", "plant_health.csv"] {
+            record(&dir, file, 2, |k| Health {
+                seq: k + 1,
+                stamp: stamp(5 * k),
+                ..Default::default()
+            });
+        }
+        let report = write_mcap(&dir).unwrap();
+        assert_eq!(report.messages.len(), 6, "{report:?}");
+        for t in Topic::ALL {
+            let want = if matches!(t, Topic::FswHealth | Topic::PlantHealth) {
+                2
+            } else {
+                5
+            };
+            assert_eq!(report.messages[&ros_topic(t)], want, "{t:?}");
+        }
+        std::fs::remove_file(dir.join("plant_health.csv")).unwrap();
+        let err = write_mcap(&dir).unwrap_err();
+        assert!(
+            err.contains("/zulu/plant/health") && err.contains("plant_health.csv"),
+            "{err}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
