@@ -246,3 +246,56 @@ fn every_key_is_documented_in_the_readme() {
         "keys missing from launch_configs/README.md: {missing:?}"
     );
 }
+
+/// The ROS 2 monitoring rates: 0.1 ..= 400 Hz (a rate above the frame rate publishes every
+/// frame, so the defaults hold at any `fsw.rate_hz`); the message names the file, the key and
+/// the range.
+#[test]
+fn ros2_rates_are_range_checked() {
+    for key in [
+        "telemetry_rate_hz",
+        "truth_rate_hz",
+        "imu_rate_hz",
+        "clock_rate_hz",
+    ] {
+        has(
+            &refuse(&format!("[ros2]\n{key} = 401.0\n"), &[]),
+            &[
+                "bad.toml",
+                &format!("ros2.{key}"),
+                "401",
+                "allowed 0.1 ..= 400 Hz",
+            ],
+        );
+        has(
+            &refuse("", &[&format!("ros2.{key}=0")]),
+            &["bad.toml", &format!("ros2.{key}"), "allowed 0.1 ..= 400"],
+        );
+        has(
+            &refuse(&format!("[ros2]\n{key} = -5.0\n"), &[]),
+            &[&format!("ros2.{key}"), "-5"],
+        );
+    }
+    has(
+        &refuse("[ros2]\nmonitor_wait_s = 61.0\n", &[]),
+        &["bad.toml", "ros2.monitor_wait_s", "0 ..= 60"],
+    );
+    // The defaults hold at the slowest frame rate.
+    let slow = ZuluConfig::parse("[fsw]\nrate_hz = 50\n", Path::new("ok.toml"), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(slow.ros2.imu_rate_hz, 100.0);
+    let ok = ZuluConfig::parse(
+        "[ros2]\ntelemetry_rate_hz = 100.0\nclock_rate_hz = 0.1\n",
+        Path::new("ok.toml"),
+        &[],
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (
+            ok.ros2.telemetry_rate_hz,
+            ok.ros2.clock_rate_hz,
+            ok.ros2.imu_rate_hz
+        ),
+        (100.0, 0.1, 100.0)
+    );
+}

@@ -348,7 +348,7 @@ fn a_restarted_fsw_is_picked_up_again() {
 }
 
 #[test]
-fn the_ros2_monitor_mirrors_every_frame_and_changes_nothing() {
+fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
     let (a, b) = (out_dir("mon_off"), out_dir("mon_on"));
     let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=4"]);
     assert!(oa.status.success(), "{}", stderr(&oa));
@@ -356,18 +356,55 @@ fn the_ros2_monitor_mirrors_every_frame_and_changes_nothing() {
     let ob = fly(
         "nominal_iox2.toml",
         &b,
-        &["run.duration_s=4", "ros2.monitor=true", &domain],
+        &[
+            "run.duration_s=4",
+            "ros2.monitor=true",
+            "ros2.telemetry_rate_hz=25",
+            "ros2.truth_rate_hz=20",
+            "ros2.imu_rate_hz=50",
+            "ros2.clock_rate_hz=100",
+            &domain,
+        ],
     );
     let err = stderr(&ob);
     assert!(ob.status.success(), "{err}");
-    assert!(
-        err.contains("fsw: ROS 2 monitor published 400 samples (0 refused)"),
-        "{err}"
-    );
-    assert!(
-        err.contains("plant: ROS 2 monitor published 400 samples (0 refused)"),
-        "{err}"
-    );
+    // 400 frames of 10 ms: each rate's count of sim-time periods, exactly (decimation is by
+    // sim time); heartbeats every 10 frames plus the start and finish ones.
+    let fsw = err
+        .lines()
+        .find(|l| l.starts_with("fsw: ROS 2 side published"))
+        .unwrap_or_else(|| panic!("{err}"));
+    assert!(fsw.contains("/zulu/fsw_telemetry 100,"), "{fsw}");
+    assert!(fsw.contains("(0 refused, 0 dropped at the tap)"), "{fsw}");
+    let plant = err
+        .lines()
+        .find(|l| l.starts_with("plant: ROS 2 side published"))
+        .unwrap_or_else(|| panic!("{err}"));
+    for want in [
+        "/zulu/imu 200,",
+        "/zulu/nav/velocity_ned 200,",
+        "/clock 400,",
+        "/zulu/plant_truth 80,",
+        "(0 refused, 0 dropped at the tap)",
+    ] {
+        assert!(plant.contains(want), "{want} not in {plant}");
+    }
+    for line in [fsw, plant] {
+        let health = line
+            .split("/health ")
+            .nth(1)
+            .and_then(|s| s.split(',').next());
+        let diagnostics = line
+            .split("/diagnostics ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next());
+        assert_eq!(
+            health, diagnostics,
+            "one /diagnostics per heartbeat: {line}"
+        );
+        let n: u64 = health.unwrap().parse().unwrap();
+        assert!((40..=45).contains(&n), "{line}");
+    }
     let fa = std::fs::read(a.join("flight.csv")).unwrap();
     let fb = std::fs::read(b.join("flight.csv")).unwrap();
     assert!(fa == fb, "the monitor changed the flight");

@@ -4,12 +4,12 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use zulu::config::{Transport, ZuluConfig};
-use zulu::proc::{install_stop_handler, LoopConfig, Mirror, ProcArgs, Role};
+use zulu::proc::{install_stop_handler, ros2_node_config, LoopConfig, ProcArgs, Role, Ros2Side};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
-use zulu_bus::ros2::{Ros2Config, Ros2Node};
-use zulu_bus::Topic;
+use zulu_bus::ros2::Ros2Node;
+use zulu_bus::BusNode;
 use zulu_fsw::{FlightSoftware, FswParams};
-use zulu_fsw_app::{run_fsw, run_fsw_tapped, FlightComputer};
+use zulu_fsw_app::{run_fsw_tapped, FlightComputer};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, SensorFrame};
 
 /// The flight-software library as the process's flight computer.
@@ -48,20 +48,30 @@ fn run(args: &ProcArgs) -> Result<(), String> {
         Transport::Iceoryx2 => {
             let prefix = RunPrefix::new(&args.prefix)?;
             let mut node = Iox2Node::open(&prefix, "fsw").map_err(|e| e.to_string())?;
-            let mut mirror = Mirror::<FswTelemetry>::start(&cfg, "fsw", Topic::FswTelemetry)?;
-            run_fsw_tapped(&mut node, &mut fc, &lc, &args.out, mirror.tap())?;
-            mirror.stop("fsw");
+            let side = Ros2Side::new(&cfg, Role::Fsw, None)?;
+            fly(&mut node, side, &mut fc, &lc, args)
         }
         Transport::Ros2 => {
-            let mut rc = Ros2Config::new("fsw");
-            if cfg.ros2.domain_id >= 0 {
-                rc = rc.with_domain_id(cfg.ros2.domain_id as u16);
-            }
-            let mut node = Ros2Node::open(rc).map_err(|e| e.to_string())?;
-            run_fsw(&mut node, &mut fc, &lc, &args.out)?;
+            let mut node =
+                Ros2Node::open(ros2_node_config(&cfg, Role::Fsw)).map_err(|e| e.to_string())?;
+            let side = Ros2Side::new(&cfg, Role::Fsw, Some(&node))?;
+            fly(&mut node, side, &mut fc, &lc, args)
         }
     }
-    Ok(())
+}
+
+/// Flies on `node` with the process's ROS 2 side running beside the loop.
+fn fly<N: BusNode>(
+    node: &mut N,
+    mut side: Ros2Side,
+    fc: &mut Fsw,
+    lc: &LoopConfig,
+    args: &ProcArgs,
+) -> Result<(), String> {
+    side.start()?;
+    let flown = run_fsw_tapped(node, fc, lc, &args.out, side.tap());
+    side.stop();
+    flown.map(|_| ())
 }
 
 fn main() -> ExitCode {

@@ -6,7 +6,7 @@ use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
     make_realtime, monotonic_ns, pin_current_thread, poll_until, sleep_until_ns, stop_requested,
-    EventLog, HealthReporter, LoopConfig, PeerEvent, PeerStats, PeerWatch, RtStatus, Tap,
+    EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
@@ -71,14 +71,15 @@ pub fn run_fsw<N: BusNode, F: FlightComputer>(
     run_fsw_tapped(node, fc, lc, out, None)
 }
 
-/// As [`run_fsw`], with every telemetry snapshot also queued into `tap` (the ROS 2 monitor
-/// of an iceoryx2 run); a full tap drops and counts, into `telemetry_dropped`.
+/// As [`run_fsw`], with telemetry and heartbeats also offered to `tap` (the process's ROS 2
+/// side: it queues what is due at the `[ros2]` rates); a full tap drops and counts, into
+/// `telemetry_dropped`.
 pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     node: &mut N,
     fc: &mut F,
     lc: &LoopConfig,
     out: &Path,
-    mut tap: Option<&mut Tap<FswTelemetry>>,
+    mut tap: Option<&mut MonitorTap>,
 ) -> Result<FswStats, String> {
     let mut stats = FswStats::default();
     let mut log = EventLog::spawn(256).map_err(|e| format!("fsw: event log: {e}"))?;
@@ -98,8 +99,11 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut commands = node
         .publisher::<ActuatorCommand>(Topic::ActuatorCommand)
         .map_err(bus)?;
-    let mut telemetry = node
-        .publisher::<FswTelemetry>(Topic::FswTelemetry)
+    // On a ROS 2 bus the ROS 2 side publishes telemetry (at its rate), not the loop.
+    let mut telemetry = lc
+        .bus_monitoring
+        .then(|| node.publisher::<FswTelemetry>(Topic::FswTelemetry))
+        .transpose()
         .map_err(bus)?;
     let mut health_pub = node.publisher::<Health>(Topic::FswHealth).map_err(bus)?;
 
@@ -228,12 +232,12 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 tlm.frames_skipped = stats.frames_skipped;
                 tlm.telemetry_dropped = rec.dropped() + tap.as_ref().map_or(0, |t| t.dropped());
                 if let Some(t) = tap.as_mut() {
-                    t.push(tlm);
+                    t.telemetry(&tlm);
                 }
                 // Lockstep publishes telemetry from the loop; in real time the loop only
                 // queues it (records), never calling a transport it does not need for control.
-                if lc.mode == Mode::Lockstep {
-                    telemetry.publish(&tlm).map_err(bus)?;
+                if let (Mode::Lockstep, Some(p)) = (lc.mode, telemetry.as_mut()) {
+                    p.publish(&tlm).map_err(bus)?;
                 }
                 rec.push(FswRecord {
                     telemetry: tlm,
@@ -269,6 +273,9 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         if let Some(h) = health.tick(k, last_stamp, state, peer) {
             health_pub.publish(&h).map_err(bus)?;
             health_rec.push(h);
+            if let Some(t) = tap.as_mut() {
+                t.health(&h);
+            }
         }
         let end_ns = monotonic_ns();
         let mut overrun = false;
@@ -302,6 +309,9 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     if let Some(h) = bye {
         health_pub.publish(&h).map_err(bus)?;
         health_rec.push(h);
+        if let Some(t) = tap.as_mut() {
+            t.health(&h);
+        }
     }
     stats.health_records_dropped = health_rec.dropped();
     log.finish();

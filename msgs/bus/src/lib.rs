@@ -11,8 +11,6 @@
 pub mod iox2;
 mod message;
 #[cfg(feature = "ros2")]
-pub mod monitor;
-#[cfg(feature = "ros2")]
 pub mod ros2;
 mod topic;
 

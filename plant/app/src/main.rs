@@ -4,13 +4,13 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use zulu::config::{Transport, ZuluConfig};
-use zulu::proc::{install_stop_handler, LoopConfig, Mirror, ProcArgs, Role};
+use zulu::proc::{install_stop_handler, ros2_node_config, LoopConfig, ProcArgs, Role, Ros2Side};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
-use zulu_bus::ros2::{Ros2Config, Ros2Node};
-use zulu_bus::Topic;
+use zulu_bus::ros2::Ros2Node;
+use zulu_bus::BusNode;
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
 use zulu_plant::Plant;
-use zulu_plant_app::{run_plant, run_plant_tapped, PlantModel};
+use zulu_plant_app::{run_plant_tapped, PlantModel, PlantStats};
 use zulu_vehicle::VehicleData;
 
 /// The 6-DOF library as the process's plant model.
@@ -41,18 +41,14 @@ fn run(args: &ProcArgs) -> Result<(), String> {
         Transport::Iceoryx2 => {
             let prefix = RunPrefix::new(&args.prefix)?;
             let mut node = Iox2Node::open(&prefix, "plant").map_err(|e| e.to_string())?;
-            let mut mirror = Mirror::<PlantTruth>::start(&cfg, "plant", Topic::PlantTruth)?;
-            let stats = run_plant_tapped(&mut node, &mut model, &lc, &args.out, mirror.tap())?;
-            mirror.stop("plant");
-            stats
+            let side = Ros2Side::new(&cfg, Role::Plant, None)?;
+            fly(&mut node, side, &mut model, &lc, args)?
         }
         Transport::Ros2 => {
-            let mut rc = Ros2Config::new("plant");
-            if cfg.ros2.domain_id >= 0 {
-                rc = rc.with_domain_id(cfg.ros2.domain_id as u16);
-            }
-            let mut node = Ros2Node::open(rc).map_err(|e| e.to_string())?;
-            run_plant(&mut node, &mut model, &lc, &args.out)?
+            let mut node =
+                Ros2Node::open(ros2_node_config(&cfg, Role::Plant)).map_err(|e| e.to_string())?;
+            let side = Ros2Side::new(&cfg, Role::Plant, Some(&node))?;
+            fly(&mut node, side, &mut model, &lc, args)?
         }
     };
     zulu::proc::say(&format!(
@@ -60,6 +56,20 @@ fn run(args: &ProcArgs) -> Result<(), String> {
         stats.end_reason, stats.end_time_s, stats.frames
     ));
     Ok(())
+}
+
+/// Flies on `node` with the process's ROS 2 side running beside the loop.
+fn fly<N: BusNode>(
+    node: &mut N,
+    mut side: Ros2Side,
+    model: &mut SixDof,
+    lc: &LoopConfig,
+    args: &ProcArgs,
+) -> Result<PlantStats, String> {
+    side.start()?;
+    let flown = run_plant_tapped(node, model, lc, &args.out, side.tap());
+    side.stop();
+    flown
 }
 
 fn main() -> ExitCode {

@@ -6,7 +6,7 @@ use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
     make_realtime, monotonic_ns, pin_current_thread, poll_until, sleep_until_ns, stop_requested,
-    EventLog, HealthReporter, LoopConfig, PeerEvent, PeerStats, PeerWatch, RtStatus, Tap,
+    EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
@@ -59,7 +59,8 @@ fn bus(e: BusError) -> String {
 
 struct Endpoints<N: BusNode> {
     sensors: N::Pub<SensorFrame>,
-    truth: N::Pub<PlantTruth>,
+    /// `None` on a ROS 2 bus: the ROS 2 side publishes truth there, at its rate.
+    truth: Option<N::Pub<PlantTruth>>,
     health: N::Pub<Health>,
     commands: N::Sub<ActuatorCommand>,
     fsw_health: N::Sub<Health>,
@@ -75,14 +76,15 @@ pub fn run_plant<N: BusNode, M: PlantModel>(
     run_plant_tapped(node, model, lc, out, None)
 }
 
-/// As [`run_plant`], with every truth sample also queued into `tap` (the ROS 2 monitor of
-/// an iceoryx2 run); a full tap drops and counts (`PlantStats::monitor_dropped`).
+/// As [`run_plant`], with sensor frames, truth and heartbeats also offered to `tap` (the
+/// process's ROS 2 side: it queues what is due at the `[ros2]` rates); a full tap drops and
+/// counts (`PlantStats::monitor_dropped`).
 pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     node: &mut N,
     model: &mut M,
     lc: &LoopConfig,
     out: &Path,
-    mut tap: Option<&mut Tap<PlantTruth>>,
+    mut tap: Option<&mut MonitorTap>,
 ) -> Result<PlantStats, String> {
     let mut stats = PlantStats::default();
     let mut log = EventLog::spawn(256).map_err(|e| format!("plant: event log: {e}"))?;
@@ -105,7 +107,11 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         commands: node.subscriber(Topic::ActuatorCommand).map_err(bus)?,
         fsw_health: node.subscriber(Topic::FswHealth).map_err(bus)?,
         sensors: node.publisher(Topic::SensorFrame).map_err(bus)?,
-        truth: node.publisher(Topic::PlantTruth).map_err(bus)?,
+        truth: lc
+            .bus_monitoring
+            .then(|| node.publisher(Topic::PlantTruth))
+            .transpose()
+            .map_err(bus)?,
         health: node.publisher(Topic::PlantHealth).map_err(bus)?,
     };
     // Start-up handshake: a frame sent before the FSW subscribes would be lost.
@@ -155,11 +161,14 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let truth = model.truth();
         ep.sensors.publish(&frame).map_err(bus)?;
         let published_ns = monotonic_ns();
-        ep.truth.publish(&truth).map_err(bus)?;
+        if let Some(p) = ep.truth.as_mut() {
+            p.publish(&truth).map_err(bus)?;
+        }
         sensor_rec.push(frame);
         truth_rec.push(truth);
         if let Some(t) = tap.as_mut() {
-            t.push(truth);
+            t.sensor_frame(&frame);
+            t.truth(&truth);
         }
         if frame.stamp.as_secs_f64() >= next_progress_s {
             let phase = FlightPhase::from_u8(last_cmd.phase)
@@ -292,6 +301,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         if let Some(h) = health.tick(k, frame.stamp, state, peer) {
             ep.health.publish(&h).map_err(bus)?;
             health_rec.push(h);
+            if let Some(t) = tap.as_mut() {
+                t.health(&h);
+            }
         }
 
         model
@@ -334,6 +346,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     if let Some(h) = finished {
         ep.health.publish(&h).map_err(bus)?;
         health_rec.push(h);
+        if let Some(t) = tap.as_mut() {
+            t.health(&h);
+        }
     }
     stats.health_records_dropped = health_rec.dropped();
     let deadline = monotonic_ns() + 1_000_000_000;

@@ -18,7 +18,10 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 pub use check::{in_range, CheckError};
-pub use sections::{CoresConfig, Mode, Ros2Config, RunConfig, TimingConfig, Transport};
+pub use sections::{
+    CoresConfig, Mode, Ros2Config, RunConfig, TimingConfig, Transport, MAX_MONITOR_RATE_HZ,
+    MIN_MONITOR_RATE_HZ,
+};
 pub use zulu_tables::ZuluConfig;
 
 /// A config table owned by a library (`[fsw]`, `[plant]`): serde with unknown keys refused,

@@ -214,7 +214,23 @@ pub struct Ros2Config {
     pub monitor: bool,
     /// Accept ground commands on ROS 2. Off: nothing arriving on ROS 2 reaches the FSW.
     pub ground_commands: bool,
+    /// `/zulu/fsw_telemetry` rate (Hz of sim time), decimated from the frames.
+    pub telemetry_rate_hz: f64,
+    /// `/zulu/plant_truth` rate (Hz of sim time).
+    pub truth_rate_hz: f64,
+    /// `/zulu/imu` and `/zulu/nav/velocity_ned` rate (Hz of sim time).
+    pub imu_rate_hz: f64,
+    /// `/clock` rate (Hz of sim time).
+    pub clock_rate_hz: f64,
+    /// Before the flight, each process waits up to this long (wall clock, s) for every one of
+    /// its monitoring topics to have a subscriber; 0: no wait.
+    pub monitor_wait_s: f64,
 }
+
+/// The slowest monitoring rate a `[ros2] *_rate_hz` key allows (Hz).
+pub const MIN_MONITOR_RATE_HZ: f64 = 0.1;
+/// The fastest (the highest frame rate `[fsw] rate_hz` allows: 400 Hz).
+pub const MAX_MONITOR_RATE_HZ: f64 = 400.0;
 
 impl Default for Ros2Config {
     fn default() -> Self {
@@ -222,6 +238,14 @@ impl Default for Ros2Config {
             domain_id: -1,
             monitor: false,
             ground_commands: false,
+            // What a ROS 2 user expects: the IMU and the clock at the sensor (frame) rate,
+            // telemetry and truth at a plotting rate that halves the DDS load of the two
+            // largest messages.
+            telemetry_rate_hz: 50.0,
+            truth_rate_hz: 50.0,
+            imu_rate_hz: 100.0,
+            clock_rate_hz: 100.0,
+            monitor_wait_s: 0.0,
         }
     }
 }
@@ -247,6 +271,14 @@ impl Ros2Config {
             232.0,
             "(-1: ROS_DOMAIN_ID)",
         )?;
+        self.check_rates()?;
+        in_range(
+            "ros2.monitor_wait_s",
+            self.monitor_wait_s,
+            0.0,
+            60.0,
+            "s (0: no wait)",
+        )?;
         // No ground-command topic exists in this build: refuse rather than silently ignore.
         if self.ground_commands {
             return Err(CheckError::new(
@@ -254,6 +286,32 @@ impl Ros2Config {
                 true,
                 "allowed: false (no ground-command topic exists; nothing but the plant's frames reaches the FSW)",
             ));
+        }
+        Ok(())
+    }
+
+    /// The monitoring rates (key, value): each is decimated from the frames, so none may be
+    /// faster than the frame rate.
+    pub fn rates(&self) -> [(&'static str, f64); 4] {
+        [
+            ("ros2.telemetry_rate_hz", self.telemetry_rate_hz),
+            ("ros2.truth_rate_hz", self.truth_rate_hz),
+            ("ros2.imu_rate_hz", self.imu_rate_hz),
+            ("ros2.clock_rate_hz", self.clock_rate_hz),
+        ]
+    }
+
+    /// Range checks of the rates. A rate above the run's frame rate publishes every frame
+    /// (they are decimated from the frames), so the defaults stay valid at any `fsw.rate_hz`.
+    pub fn check_rates(&self) -> Result<(), CheckError> {
+        for (key, hz) in self.rates() {
+            in_range(
+                key,
+                hz,
+                MIN_MONITOR_RATE_HZ,
+                MAX_MONITOR_RATE_HZ,
+                "Hz (of sim time; above fsw.rate_hz: every frame)",
+            )?;
         }
         Ok(())
     }

@@ -9,6 +9,16 @@ pub enum Role {
     Plant,
 }
 
+impl Role {
+    /// The process's name: its ROS 2 node is `/zulu/<name>`.
+    pub fn node_name(self) -> &'static str {
+        match self {
+            Role::Fsw => "fsw",
+            Role::Plant => "plant",
+        }
+    }
+}
+
 /// Loop parameters of one process.
 #[derive(Debug, Clone)]
 pub struct LoopConfig {
@@ -33,6 +43,10 @@ pub struct LoopConfig {
     pub progress_period_s: f64,
     pub inject_stall_at_s: f64,
     pub inject_stall_ns: u64,
+    /// The loop publishes telemetry and truth on the bus itself (iceoryx2: zero-copy, cheap);
+    /// false on a ROS 2 bus, where the process's ROS 2 side publishes them at their
+    /// `[ros2]` rates, so the loop calls DDS only for control traffic.
+    pub bus_monitoring: bool,
 }
 
 impl LoopConfig {
@@ -74,6 +88,7 @@ impl LoopConfig {
             progress_period_s: cfg.run.progress_period_s,
             inject_stall_at_s: cfg.timing.inject_stall_at_s,
             inject_stall_ns: (cfg.timing.inject_stall_ms * 1e6) as u64,
+            bus_monitoring: cfg.run.transport != crate::config::Transport::Ros2,
         }
     }
 }

@@ -1,25 +1,31 @@
 //! What the `plant` and `fsw` processes share: their command line, clock, signals, scheduler
-//! set-up and peer watchdog.
+//! set-up, peer watchdog and ROS 2 side (monitoring publishers, inbound subscriptions).
 
 mod clock;
+mod decimate;
 mod event_log;
 mod health;
 mod loop_config;
-mod mirror;
+mod monitor_tap;
 mod peer;
 mod realtime;
+mod ros2_side;
 mod signals;
 mod tap;
 
 use std::path::PathBuf;
 
 pub use clock::{monotonic_ns, sleep_until_ns};
+pub use decimate::Decimator;
 pub use event_log::{say, EventLog};
 pub use health::{HealthReporter, PeerStats};
 pub use loop_config::{LoopConfig, Role};
-pub use mirror::Mirror;
+pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
 pub use realtime::{make_realtime, pin_current_thread, RtStatus};
+pub use ros2_side::{
+    ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side, SideStats, SIDE_IDLE_SLEEP,
+};
 pub use signals::{install_stop_handler, stop_requested};
 pub use tap::Tap;
 

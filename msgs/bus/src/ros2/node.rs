@@ -25,6 +25,11 @@ pub const NAMESPACE: &str = "/zulu";
 /// Opening it starts a thread (`zulu-ros2-match`, see `matching.rs`) that tracks matched
 /// endpoints and which node owns which writer; it ends when the node and all its endpoints are
 /// dropped. Endpoints are created with the one bus QoS ([`super::bus_qos`]).
+///
+/// A clone is another handle to the same node (one DDS participant, one entry in the ROS
+/// graph): a process whose bus is ROS 2 gives one to its non-real-time ROS 2 side thread, so
+/// `ros2 node list` shows one `/zulu/fsw`, with the bus and the monitoring endpoints under it.
+#[derive(Clone)]
 pub struct Ros2Node {
     node: Arc<Mutex<Node>>,
     matches: Arc<Matches>,

@@ -1,0 +1,453 @@
+//! A process's ROS 2 side: one non-real-time thread that owns the process's ROS 2 node
+//! (`/zulu/fsw`, `/zulu/plant`) for everything that is not control traffic: the monitoring
+//! publishers (zulu_msgs telemetry / truth / health and the standard mirrors `/zulu/imu`,
+//! `/zulu/nav/velocity_ned`, `/diagnostics`, `/clock`), fed by the loop through a bounded
+//! lock-free queue ([`MonitorTap`]), and any inbound subscription, fed to the loop through a
+//! lock-free queue of its own ([`Inbox`]). The loop never calls DDS for either.
+//!
+//! One node per process: when the bus itself is ROS 2 the side shares the bus node (a clone of
+//! the handle, one DDS participant); on an iceoryx2 bus it opens the node itself. The API and
+//! its use are in `docs/ros2.md` ("The ROS 2 side of a process").
+
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use zulu_bus::ros2::standard::{Clock, DiagnosticArray, Imu, Vector3Stamped};
+use zulu_bus::ros2::{mirror, Ros2Config, Ros2Node, Ros2Publisher, Ros2Subscriber, RosType};
+use zulu_bus::{BusError, Topic};
+use zulu_msgs::{FswTelemetry, Health, PlantTruth};
+
+use super::monitor_tap::{MonitorTap, Outbound};
+use super::{say, Role};
+use crate::config::ZuluConfig;
+
+/// The side thread sleeps this long when it found nothing to do (no sample queued, nothing
+/// arrived): it bounds an inbound command's extra latency and the queue's fill time.
+pub const SIDE_IDLE_SLEEP: Duration = Duration::from_millis(1);
+
+/// Outbound samples published per round before inbound subscriptions are polled again.
+const OUTBOUND_BATCH: usize = 256;
+
+/// The ROS 2 node configuration of a process: node name from the role, domain from `[ros2]`.
+pub fn ros2_node_config(cfg: &ZuluConfig, role: Role) -> Ros2Config {
+    let rc = Ros2Config::new(role.node_name());
+    if cfg.ros2.domain_id >= 0 {
+        rc.with_domain_id(cfg.ros2.domain_id as u16)
+    } else {
+        rc
+    }
+}
+
+/// One monitoring publisher and what it sent.
+struct Outlet<M: RosType> {
+    publisher: Ros2Publisher<M>,
+    published: u64,
+}
+
+impl<M: RosType> Outlet<M> {
+    fn open(node: &mut Ros2Node, topic: &'static str) -> Result<Self, BusError> {
+        Ok(Self {
+            publisher: node.ros_publisher(topic)?,
+            published: 0,
+        })
+    }
+
+    /// Publishes; a refused sample (full reliable window) is counted by the publisher.
+    fn send(&mut self, msg: M) {
+        if self.publisher.send(msg).is_ok() {
+            self.published += 1;
+        }
+    }
+
+    fn report(&self) -> OutletStats {
+        OutletStats {
+            topic: zulu_bus::ros2::topic_path(self.publisher.topic()),
+            published: self.published,
+            refused: self.publisher.dropped(),
+        }
+    }
+
+    fn matched(&self) -> bool {
+        self.publisher.matched_subscribers() > 0
+    }
+}
+
+/// The monitoring publishers of one process (those of the other role are `None`).
+struct Outlets {
+    imu: Option<Outlet<Imu>>,
+    velocity: Option<Outlet<Vector3Stamped>>,
+    clock: Option<Outlet<Clock>>,
+    truth: Option<Outlet<PlantTruth>>,
+    telemetry: Option<Outlet<FswTelemetry>>,
+    /// `/zulu/<node>/health`: only when the bus is not ROS 2 (on a ROS 2 bus the loop
+    /// publishes its heartbeat itself: the peer reads it, it is control traffic).
+    health: Option<Outlet<Health>>,
+    diagnostics: Outlet<DiagnosticArray>,
+}
+
+impl Outlets {
+    fn open(node: &mut Ros2Node, role: Role, bus_is_ros2: bool) -> Result<Self, BusError> {
+        let plant = role == Role::Plant;
+        let health_topic = match role {
+            Role::Fsw => Topic::FswHealth,
+            Role::Plant => Topic::PlantHealth,
+        };
+        Ok(Self {
+            imu: plant.then(|| Outlet::open(node, "imu")).transpose()?,
+            velocity: plant
+                .then(|| Outlet::open(node, "nav/velocity_ned"))
+                .transpose()?,
+            clock: plant.then(|| Outlet::open(node, "/clock")).transpose()?,
+            truth: plant
+                .then(|| Outlet::open(node, Topic::PlantTruth.name()))
+                .transpose()?,
+            telemetry: (!plant)
+                .then(|| Outlet::open(node, Topic::FswTelemetry.name()))
+                .transpose()?,
+            health: (!bus_is_ros2)
+                .then(|| Outlet::open(node, health_topic.name()))
+                .transpose()?,
+            diagnostics: Outlet::open(node, "/diagnostics")?,
+        })
+    }
+
+    fn publish(&mut self, sample: Outbound) {
+        fn send<M: RosType>(outlet: &mut Option<Outlet<M>>, msg: impl FnOnce() -> M) {
+            if let Some(o) = outlet {
+                o.send(msg());
+            }
+        }
+        match sample {
+            Outbound::SensorMirrors(f) => {
+                send(&mut self.imu, || mirror::imu_from_sensor_frame(&f));
+                send(&mut self.velocity, || {
+                    mirror::velocity_ned_from_sensor_frame(&f)
+                });
+            }
+            Outbound::Clock(t) => send(&mut self.clock, || mirror::clock(t)),
+            Outbound::Truth(t) => send(&mut self.truth, || t),
+            Outbound::Telemetry(t) => send(&mut self.telemetry, || t),
+            Outbound::Health(h) => {
+                send(&mut self.health, || h);
+                self.diagnostics.send(mirror::diagnostics_from_health(&h));
+            }
+        }
+    }
+
+    fn report(&self) -> Vec<OutletStats> {
+        let mut v = Vec::new();
+        let mut add = |s: Option<OutletStats>| v.extend(s);
+        add(self.imu.as_ref().map(Outlet::report));
+        add(self.velocity.as_ref().map(Outlet::report));
+        add(self.clock.as_ref().map(Outlet::report));
+        add(self.truth.as_ref().map(Outlet::report));
+        add(self.telemetry.as_ref().map(Outlet::report));
+        add(self.health.as_ref().map(Outlet::report));
+        add(Some(self.diagnostics.report()));
+        v
+    }
+
+    fn all_matched(&self) -> bool {
+        let each = [
+            self.imu.as_ref().map(Outlet::matched),
+            self.velocity.as_ref().map(Outlet::matched),
+            self.clock.as_ref().map(Outlet::matched),
+            self.truth.as_ref().map(Outlet::matched),
+            self.telemetry.as_ref().map(Outlet::matched),
+            self.health.as_ref().map(Outlet::matched),
+            Some(self.diagnostics.matched()),
+        ];
+        each.into_iter().flatten().all(|m| m)
+    }
+}
+
+/// What one monitoring publisher did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutletStats {
+    /// Full ROS name (`/zulu/imu`, `/clock`).
+    pub topic: String,
+    pub published: u64,
+    /// Refused by DDS (full reliable window; never waited for).
+    pub refused: u64,
+}
+
+/// What one inbound subscription did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InboundStats {
+    pub topic: String,
+    /// Samples taken from DDS.
+    pub received: u64,
+    /// Of those, dropped because the loop's inbox was full.
+    pub dropped: u64,
+    /// DDS receive errors (each ends that round's poll of the subscription).
+    pub errors: u64,
+}
+
+/// What the side thread did, when it ends.
+#[derive(Debug, Clone, Default)]
+pub struct SideStats {
+    pub outlets: Vec<OutletStats>,
+    pub inbound: Vec<InboundStats>,
+}
+
+/// The loop's end of an inbound subscription: a bounded lock-free queue that the side thread
+/// fills from DDS. `pop` never blocks and never calls DDS.
+pub struct Inbox<M> {
+    rx: rtrb::Consumer<M>,
+}
+
+impl<M> Inbox<M> {
+    /// The oldest sample not yet taken, or `None` right now.
+    pub fn pop(&mut self) -> Option<M> {
+        self.rx.pop().ok()
+    }
+
+    /// Samples waiting.
+    pub fn len(&self) -> usize {
+        self.rx.slots()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rx.is_empty()
+    }
+}
+
+/// The side thread's end of an inbound subscription.
+trait InboundPump: Send {
+    /// Moves what DDS has into the inbox; returns how many samples it took.
+    fn pump(&mut self) -> usize;
+    fn report(&self) -> InboundStats;
+}
+
+struct Pump<M: RosType> {
+    subscriber: Ros2Subscriber<M>,
+    tx: rtrb::Producer<M>,
+    received: u64,
+    dropped: u64,
+    errors: u64,
+}
+
+impl<M: RosType> InboundPump for Pump<M> {
+    fn pump(&mut self) -> usize {
+        let mut n = 0;
+        loop {
+            match self.subscriber.take() {
+                Ok(Some(m)) => {
+                    n += 1;
+                    self.received += 1;
+                    if self.tx.push(m).is_err() {
+                        self.dropped += 1;
+                    }
+                }
+                Ok(None) => return n,
+                Err(_) => {
+                    self.errors += 1;
+                    return n;
+                }
+            }
+        }
+    }
+
+    fn report(&self) -> InboundStats {
+        InboundStats {
+            topic: zulu_bus::ros2::topic_path(self.subscriber.topic()),
+            received: self.received,
+            dropped: self.dropped,
+            errors: self.errors,
+        }
+    }
+}
+
+/// Everything the thread will own, gathered before it starts.
+struct Parts {
+    node: Ros2Node,
+    outlets: Outlets,
+    rx: rtrb::Consumer<Outbound>,
+    inbound: Vec<Box<dyn InboundPump>>,
+}
+
+/// The ROS 2 side of one process (see the module docs). Lifecycle:
+/// [`Ros2Side::new`] (node and publishers), [`Ros2Side::subscribe`] for each inbound topic,
+/// [`Ros2Side::start`] (the thread), [`Ros2Side::tap`] to the loop, [`Ros2Side::stop`].
+/// A process with no ROS 2 side (iceoryx2 bus, `[ros2] monitor = false`) gets an inert one:
+/// no node, no thread, `tap()` and `subscribe()` give `None`.
+pub struct Ros2Side {
+    role: Role,
+    parts: Option<Parts>,
+    tap: Option<MonitorTap>,
+    thread: Option<JoinHandle<SideStats>>,
+}
+
+impl Ros2Side {
+    /// The ROS 2 side of `role`'s process: on the bus node `bus_node` when the bus is ROS 2
+    /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on,
+    /// on a node `/zulu/<role>` of its own; else inert. Creates every monitoring publisher
+    /// (before the flight, so subscribers can match them first). Then, if `[ros2]
+    /// monitor_wait_s` > 0, waits up to that long for each of them to have a subscriber (a
+    /// recorder started before the run sees it from frame 0; lockstep flights take seconds).
+    pub fn new(cfg: &ZuluConfig, role: Role, bus_node: Option<&Ros2Node>) -> Result<Self, String> {
+        let who = role.node_name();
+        let inert = Self {
+            role,
+            parts: None,
+            tap: None,
+            thread: None,
+        };
+        let mut node = match bus_node {
+            Some(n) => n.clone(),
+            None if cfg.ros2.monitor => {
+                Ros2Node::open(ros2_node_config(cfg, role)).map_err(|e| e.to_string())?
+            }
+            None => return Ok(inert),
+        };
+        let outlets = Outlets::open(&mut node, role, bus_node.is_some())
+            .map_err(|e| format!("{who}: ROS 2 side: {e}"))?;
+        if cfg.ros2.monitor_wait_s > 0.0 {
+            let deadline = Instant::now() + Duration::from_secs_f64(cfg.ros2.monitor_wait_s);
+            while !outlets.all_matched() && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            if !outlets.all_matched() {
+                say(&format!(
+                    "{who}: warning: not every ROS 2 monitoring topic had a subscriber after {} s; flying anyway",
+                    cfg.ros2.monitor_wait_s
+                ));
+            }
+        }
+        let frame_ns = (cfg.frame_dt_s() * 1e9).round() as u64;
+        let (tap, rx) = MonitorTap::new(&cfg.ros2, frame_ns);
+        Ok(Self {
+            role,
+            parts: Some(Parts {
+                node,
+                outlets,
+                rx,
+                inbound: Vec::new(),
+            }),
+            tap: Some(tap),
+            thread: None,
+        })
+    }
+
+    /// Whether this process has a ROS 2 side at all.
+    pub fn is_active(&self) -> bool {
+        self.parts.is_some() || self.thread.is_some()
+    }
+
+    /// The node's handle (before [`Self::start`]), to create other endpoints on it.
+    pub fn node(&mut self) -> Option<&mut Ros2Node> {
+        self.parts.as_mut().map(|p| &mut p.node)
+    }
+
+    /// An inbound subscription on `topic` (names as [`Ros2Node::ros_subscriber`]: relative
+    /// under `/zulu`), taking samples from any node, polled by the side thread into an inbox
+    /// of `capacity` samples for the loop (a full inbox drops and counts). Call before
+    /// [`Self::start`]; `Ok(None)` for an inert side.
+    pub fn subscribe<M: RosType>(
+        &mut self,
+        topic: &'static str,
+        capacity: usize,
+    ) -> Result<Option<Inbox<M>>, String> {
+        let Some(parts) = self.parts.as_mut() else {
+            return Ok(None);
+        };
+        let subscriber = parts
+            .node
+            .ros_subscriber::<M>(topic)
+            .map_err(|e| e.to_string())?;
+        let (tx, rx) = rtrb::RingBuffer::new(capacity.max(1));
+        parts.inbound.push(Box::new(Pump {
+            subscriber,
+            tx,
+            received: 0,
+            dropped: 0,
+            errors: 0,
+        }));
+        Ok(Some(Inbox { rx }))
+    }
+
+    /// Starts the thread (non-real-time: spawned before the loop raises its own priority,
+    /// not pinned). A no-op for an inert side or a second call.
+    pub fn start(&mut self) -> Result<(), String> {
+        let Some(parts) = self.parts.take() else {
+            return Ok(());
+        };
+        let thread = std::thread::Builder::new()
+            .name(format!("zulu-ros2-side-{}", self.role.node_name()))
+            .spawn(move || run_side(parts))
+            .map_err(|e| format!("ROS 2 side thread: {e}"))?;
+        self.thread = Some(thread);
+        Ok(())
+    }
+
+    /// The loop's end of the monitoring queue (`None` when inert).
+    pub fn tap(&mut self) -> Option<&mut MonitorTap> {
+        self.tap.as_mut()
+    }
+
+    /// Closes the queue, lets the thread publish what is left, joins it and says what it did
+    /// on stderr (one line).
+    pub fn stop(mut self) -> Option<SideStats> {
+        let who = self.role.node_name();
+        let tap_dropped = self.tap.take().map_or(0, |t| t.dropped());
+        let thread = self.thread.take()?;
+        match thread.join() {
+            Ok(stats) => {
+                let topics: Vec<String> = stats
+                    .outlets
+                    .iter()
+                    .map(|o| format!("{} {}", o.topic, o.published))
+                    .collect();
+                let refused: u64 = stats.outlets.iter().map(|o| o.refused).sum();
+                let mut line = format!(
+                    "{who}: ROS 2 side published {} ({refused} refused, {tap_dropped} dropped at the tap)",
+                    topics.join(", ")
+                );
+                for i in &stats.inbound {
+                    line += &format!(
+                        "; received {} {} ({} dropped, {} errors)",
+                        i.topic, i.received, i.dropped, i.errors
+                    );
+                }
+                say(&line);
+                Some(stats)
+            }
+            Err(_) => {
+                say(&format!("{who}: warning: ROS 2 side thread panicked"));
+                None
+            }
+        }
+    }
+}
+
+/// The side thread: inbound first (commands are latency-sensitive), then a batch of outbound
+/// samples; sleeps when idle; ends when the loop closed the queue and it is drained.
+fn run_side(mut parts: Parts) -> SideStats {
+    loop {
+        let mut busy = false;
+        for inbound in &mut parts.inbound {
+            busy |= inbound.pump() > 0;
+        }
+        for _ in 0..OUTBOUND_BATCH {
+            match parts.rx.pop() {
+                Ok(sample) => {
+                    parts.outlets.publish(sample);
+                    busy = true;
+                }
+                Err(_) => break,
+            }
+        }
+        if !busy {
+            if parts.rx.is_abandoned() && parts.rx.is_empty() {
+                break;
+            }
+            std::thread::sleep(SIDE_IDLE_SLEEP);
+        }
+    }
+    let stats = SideStats {
+        outlets: parts.outlets.report(),
+        inbound: parts.inbound.iter().map(|i| i.report()).collect(),
+    };
+    drop(parts.node);
+    stats
+}
