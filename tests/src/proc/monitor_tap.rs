@@ -8,6 +8,9 @@ use super::{Decimator, Tap};
 use crate::config::Ros2Config;
 
 /// One sample for the ROS 2 side, already decimated: what to publish, not how.
+// Unboxed on purpose: boxing the large variants would allocate in the real-time loop; a
+// queue slot is the size of the largest sample (~0.5 kB x 4096 slots).
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub enum Outbound {
     /// `/zulu/imu` and `/zulu/nav/velocity_ned` of this frame.
