@@ -1,8 +1,8 @@
 //! A serde serializer that writes a message's leaves straight into one CSV row: no
 //! intermediate value tree, no allocation per field (the recorder threads share the two
-//! cores with the busy-polling lockstep loops, so their cost is flight wall time).
-
-use std::fmt::Write as _;
+//! cores with the busy-polling lockstep loops, so their cost is flight wall time). Floats are
+//! written with `zmij` (shortest round-trip digits, several times faster than `{:?}`),
+//! integers with `itoa`; the leaf paths are only built when collecting the column names.
 
 use serde::ser::{self, Impossible, Serialize};
 
@@ -61,6 +61,17 @@ struct RowWriter<'a> {
 }
 
 impl RowWriter<'_> {
+    /// Element indices are only needed for the names.
+    fn open_seq(&mut self) {
+        if self.names.is_some() {
+            self.index.push(0);
+        }
+    }
+    fn close_seq(&mut self) {
+        if self.names.is_some() {
+            self.index.pop();
+        }
+    }
     fn sep(&mut self) {
         if !self.first {
             self.out.push(',');
@@ -77,20 +88,32 @@ impl RowWriter<'_> {
             None => false,
         }
     }
-    fn int(&mut self, v: impl std::fmt::Display) -> Result<(), RowError> {
+    fn int(&mut self, v: impl itoa::Integer) -> Result<(), RowError> {
         if self.named() {
             return Ok(());
         }
         self.sep();
-        let _ = write!(self.out, "{v}");
+        self.out.push_str(itoa::Buffer::new().format(v));
         Ok(())
     }
     fn element<T: ?Sized + Serialize>(&mut self, v: &T) -> Result<(), RowError> {
+        if self.names.is_none() {
+            return v.serialize(&mut *self);
+        }
         let i = self.index.last_mut().map(|i| {
             *i += 1;
             *i - 1
         });
         self.path.push(i.unwrap_or(0).to_string());
+        let r = v.serialize(&mut *self);
+        self.path.pop();
+        r
+    }
+    fn field<T: ?Sized + Serialize>(&mut self, key: &'static str, v: &T) -> Result<(), RowError> {
+        if self.names.is_none() {
+            return v.serialize(&mut *self);
+        }
+        self.path.push(key.to_string());
         let r = v.serialize(&mut *self);
         self.path.pop();
         r
@@ -147,8 +170,8 @@ impl<'a, 'b> ser::Serializer for &'a mut RowWriter<'b> {
             return Ok(());
         }
         self.sep();
-        // Shortest round-trip form, as serde_json writes it ("1.0", "1e-17", "NaN").
-        let _ = write!(self.out, "{v:?}");
+        // Shortest round-trip digits ("1.0", "1e-17", "NaN", "inf"): parsing gives `v` back.
+        self.out.push_str(zmij::Buffer::new().format(v));
         Ok(())
     }
     fn serialize_char(self, _: char) -> Result<(), RowError> {
@@ -197,15 +220,15 @@ impl<'a, 'b> ser::Serializer for &'a mut RowWriter<'b> {
         unsupported("enums")
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Self, RowError> {
-        self.index.push(0);
+        self.open_seq();
         Ok(self)
     }
     fn serialize_tuple(self, _: usize) -> Result<Self, RowError> {
-        self.index.push(0);
+        self.open_seq();
         Ok(self)
     }
     fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self, RowError> {
-        self.index.push(0);
+        self.open_seq();
         Ok(self)
     }
     fn serialize_tuple_variant(
@@ -241,7 +264,7 @@ impl ser::SerializeSeq for &mut RowWriter<'_> {
         self.element(v)
     }
     fn end(self) -> Result<(), RowError> {
-        self.index.pop();
+        self.close_seq();
         Ok(())
     }
 }
@@ -253,7 +276,7 @@ impl ser::SerializeTuple for &mut RowWriter<'_> {
         self.element(v)
     }
     fn end(self) -> Result<(), RowError> {
-        self.index.pop();
+        self.close_seq();
         Ok(())
     }
 }
@@ -265,7 +288,7 @@ impl ser::SerializeTupleStruct for &mut RowWriter<'_> {
         self.element(v)
     }
     fn end(self) -> Result<(), RowError> {
-        self.index.pop();
+        self.close_seq();
         Ok(())
     }
 }
@@ -278,10 +301,7 @@ impl ser::SerializeStruct for &mut RowWriter<'_> {
         key: &'static str,
         v: &T,
     ) -> Result<(), RowError> {
-        self.path.push(key.to_string());
-        let r = v.serialize(&mut **self);
-        self.path.pop();
-        r
+        self.field(key, v)
     }
     fn end(self) -> Result<(), RowError> {
         Ok(())
@@ -320,7 +340,9 @@ mod tests {
         for (n, v) in ref_names.iter().zip(&ref_vals) {
             let c = cells[names.iter().position(|x| x == n).unwrap()];
             if n != "mach" {
-                assert_eq!(c, v, "column {n}");
+                // The same value, bit for bit (the text may differ: `3.25e+20`, `3.25e20`).
+                let (got, want) = (c.parse::<f64>().unwrap(), v.parse::<f64>().unwrap());
+                assert_eq!(got.to_bits(), want.to_bits(), "column {n}: {c} vs {v}");
             }
         }
         assert_eq!(names[0], "seq", "declaration order");
@@ -330,7 +352,55 @@ mod tests {
         );
         assert_eq!(
             cells[names.iter().position(|n| n == "pos_eci_ft.2").unwrap()],
-            "3.25e20"
+            "3.25e+20"
         );
+        assert_eq!(cells[names.iter().position(|n| n == "seq").unwrap()], "7");
+        assert_eq!(
+            cells[names.iter().position(|n| n == "stamp.sec").unwrap()],
+            "-3"
+        );
+    }
+
+    /// Every float written reads back as the same bits: a sweep over magnitudes and signs,
+    /// subnormals, the extremes and the specials.
+    #[test]
+    fn floats_round_trip_bit_exactly() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.1,
+            1.0 / 3.0,
+            1e15,
+            1e16,
+            1e17,
+            123456789012345680.0,
+        ];
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            // xorshift: bit patterns across the whole f64 range.
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            values.push(f64::from_bits(x));
+        }
+        let mut row = String::new();
+        write_row(&values, &mut row).unwrap();
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells.len(), values.len());
+        for (c, v) in cells.iter().zip(&values) {
+            let back: f64 = c.parse().unwrap();
+            if v.is_nan() {
+                assert!(back.is_nan(), "{c}");
+            } else {
+                assert_eq!(back.to_bits(), v.to_bits(), "{c} for {v:?}");
+            }
+        }
     }
 }
