@@ -1,5 +1,5 @@
 //! `PlantConfig`: the `[plant]` table of the launch config. `Default` is the nominal run:
-//! 1 ms RK4 substep, J2 gravity, rotating Earth, no wind, no dispersions, perfect sensors.
+//! 5 ms RK4 substep (plant/README.md: its convergence table), J2 gravity, rotating Earth, no wind, no dispersions, perfect sensors.
 //! Every table rejects unknown keys; [`PlantConfig::validate`] names the key and its range.
 
 use serde::{Deserialize, Serialize};
@@ -11,7 +11,7 @@ use crate::error::ConfigError;
 #[serde(deny_unknown_fields, default)]
 pub struct PlantConfig {
     /// RK4 substep (s); the FSW frame is split into `ceil(frame / substep)` equal substeps.
-    /// Allowed (0, 0.01]; default 0.001.
+    /// Allowed (0, 0.01]; default 0.005 (two per 10 ms frame; convergence in plant/README.md).
     pub substep_s: f64,
     /// J2 term of the gravity model (off only for Kepler checks). Default true.
     pub gravity_j2: bool,
@@ -25,7 +25,7 @@ pub struct PlantConfig {
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
-            substep_s: 0.001,
+            substep_s: 0.005,
             gravity_j2: true,
             earth_rotation: true,
             wind: WindConfig::default(),
@@ -387,7 +387,7 @@ mod tests {
     fn partial_table_keeps_defaults() {
         let c: PlantConfig =
             toml::from_str("[dispersions]\nthrust_scale = [1.02, 0.98, 1.0]\n").unwrap();
-        assert_eq!(c.substep_s, 0.001);
+        assert_eq!(c.substep_s, 0.005);
         assert_eq!(c.dispersions.thrust_scale, [1.02, 0.98, 1.0]);
         assert_eq!(c.dispersions.aero_scale, [1.0; 6]);
     }
