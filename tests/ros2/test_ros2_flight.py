@@ -1,22 +1,34 @@
-"""A real lockstep flight over the ROS 2 bus (`zulu fly launch_configs/nominal_ros2.toml`),
-watched by rclpy: the processes' nodes and topics are in the ROS graph with their zulu_msgs
-types during the flight, the messages decode with the generated package, and what they carry
-agrees with the run's own flight.csv at matching stamps. Meanwhile another ROS 2 node
-("/ground") keeps publishing forged sensor frames and actuator commands on the bus topics: the
-flight must not change (flight.csv byte-identical to the same mission over iceoryx2, no peer
-loss), since the processes take bus samples only from the topic's owner node.
+"""Real flights watched by rclpy, the way a ROS 2 user watches them (docs/ros2.md).
 
-The flight runs as fast as the machine allows (a few seconds of wall time), so the monitor
-subscribes before it starts and keeps sampling the graph while it runs.
+Three flights, each in a DDS domain of its own, each with an rclpy monitor subscribed to every
+topic before it starts (`--set ros2.monitor_wait_s`: the processes wait until their monitoring
+topics are matched, so frame 0 is seen):
+
+* `ros2_bus`: lockstep over the ROS 2 bus (`launch_configs/nominal_ros2.toml`), while another
+  node ("/ground") floods the bus topics with forged frames and commands;
+* `iox2_monitor`: the same mission over iceoryx2 with `[ros2] monitor = true`;
+* `realtime`: 10 s of `launch_configs/realtime_iox2.toml` with the monitor on (timing budgets
+  loosened: this VM cannot meet them, docs/timing.md), at the default rates.
+
+The same suite runs against the two lockstep flights (the fixture is parametrized): the
+nodes `/zulu/fsw` and `/zulu/plant` (each exactly once) and every topic with its type are in
+the graph; the zulu_msgs and stock standard messages decode; values agree with the run's own
+flight.csv at matching stamps (altitude, attitude, phase transitions); every topic comes at
+its configured rate +/- 10% in sim time, from the stamps (lockstep flies ~50-150x faster than
+real time). The real-time flight checks the wall-clock receive rate of every topic at the
+documented default rates, +/- 10%. The intruder changes nothing: the ROS 2 flight's
+flight.csv is byte-identical to the iceoryx2 one.
 """
 
 import csv
 import json
 import math
 import os
+import statistics
 import subprocess
 import threading
 import time
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -25,15 +37,37 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from conftest import REPO, own_domain_id
 
 PHASES = ["pre_release", "drift", "stage1", "stage2", "stage3", "coast", "safe"]
-FLIGHT_TOPICS = {
+BUS_TOPICS = {  # control traffic: on ROS 2 only when the bus itself is ROS 2
     "/zulu/sensor_frame": "zulu_msgs/msg/SensorFrame",
     "/zulu/actuator_command": "zulu_msgs/msg/ActuatorCommand",
+}
+MONITOR_TOPICS = {  # on ROS 2 whenever the process has a ROS 2 side
     "/zulu/fsw_telemetry": "zulu_msgs/msg/FswTelemetry",
+    "/zulu/plant_truth": "zulu_msgs/msg/PlantTruth",
     "/zulu/fsw/health": "zulu_msgs/msg/Health",
     "/zulu/plant/health": "zulu_msgs/msg/Health",
+    "/zulu/imu": "sensor_msgs/msg/Imu",
+    "/zulu/nav/velocity_ned": "geometry_msgs/msg/Vector3Stamped",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+    "/clock": "rosgraph_msgs/msg/Clock",
 }
+# Lockstep flights fly at non-default rates (proving the keys work) that also keep the Python
+# monitor's load down; the real-time flight flies the defaults (docs/ros2.md rate table).
+LOCKSTEP_RATES = ["ros2.telemetry_rate_hz=25", "ros2.truth_rate_hz=20",
+                  "ros2.imu_rate_hz=50", "ros2.clock_rate_hz=10"]
+DEFAULT_RATES_HZ = {  # docs/ros2.md, launch_configs/README.md
+    "/zulu/fsw_telemetry": 50.0, "/zulu/plant_truth": 50.0, "/zulu/imu": 100.0,
+    "/zulu/nav/velocity_ned": 100.0, "/clock": 100.0, "/zulu/fsw/health": 10.0,
+    "/zulu/plant/health": 10.0, "/diagnostics zulu/fsw": 10.0, "/diagnostics zulu/plant": 10.0,
+}
+LOOSE_TIMING = ["timing.compute_budget_us=1000000", "timing.jitter_budget_us=1000000",
+                "timing.allowed_deadline_misses=1000000000", "timing.allowed_overruns=1000000000",
+                # the peer watchdog too: this VM stalls a 100 Hz loop by tens of ms at times
+                "run.peer_timeout_frames=100", "fsw.max_bad_cycles=1000"]
+REALTIME_S = 10
 FORGED_STAMP_S = -1000  # no real stamp is negative: marks the intruder's messages
 FLIGHT_TIMEOUT_S = 600.0
+RATE_TOLERANCE = 0.10
 
 
 def _build_launcher() -> str:
@@ -49,102 +83,193 @@ def _build_launcher() -> str:
 
 
 @pytest.fixture(scope="module")
-def watched_flight(tmp_path_factory):
-    """Flies the nominal ROS 2 mission in a domain of its own while an rclpy node records
-    every message and samples the graph. Returns what it saw and the run's directory."""
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
+def zulu_bin() -> str:
+    return os.environ.get("ZULU_BIN") or _build_launcher()
 
-    from test_rust_publisher import message_class
 
-    zulu = os.environ.get("ZULU_BIN") or _build_launcher()
-    domain = (own_domain_id() + 7 - 210) % 23 + 210  # not the publisher fixture's domain
-    out = tmp_path_factory.mktemp("ros2_flight")
+def stamp_of(msg):
+    return msg.clock if hasattr(msg, "clock") else (
+        msg.header.stamp if hasattr(msg, "header") else msg.stamp)
 
-    context = Context()
-    rclpy.init(context=context, domain_id=domain)
-    node = rclpy.create_node("zulu_flight_monitor", context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
-    got = {t: [] for t in FLIGHT_TOPICS}
 
-    def record(msg, topic):
-        if msg.stamp.sec != FORGED_STAMP_S:  # the monitor hears the intruder too
-            got[topic].append(msg)
+def ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
-    subs = [node.create_subscription(message_class(ty), t, lambda m, t=t: record(m, t), qos)
-            for t, ty in FLIGHT_TOPICS.items()]
-    seen_nodes, seen_topics = set(), {}
-    stop = threading.Event()
 
-    # The intruder: plausible-looking commands (right seq range, cutoff, full gimbal) and
-    # frames that would poison the FSW's sequence check, on the bus topics themselves.
-    ground = rclpy.create_node("ground", context=context)
-    executor.add_node(ground)
-    SensorFrame, ActuatorCommand = (message_class(FLIGHT_TOPICS[t]) for t in
-                                    ("/zulu/sensor_frame", "/zulu/actuator_command"))
-    forged_frames = ground.create_publisher(SensorFrame, "/zulu/sensor_frame", 10)
-    forged_commands = ground.create_publisher(ActuatorCommand, "/zulu/actuator_command", 10)
-    forged = {"n": 0}
+class Watched:
+    """One flight flown while an rclpy node records every message (with its DDS receive
+    time) and samples the graph; optionally with an intruder on the bus topics."""
 
-    def forge():
-        i = forged["n"] = forged["n"] + 1
-        frame = SensorFrame(seq=10**9 + i, stage=1, nav_alt_ft=-1.0)
-        frame.stamp.sec = FORGED_STAMP_S
-        forged_frames.publish(frame)
-        for seq in range(i * 25, i * 25 + 10):
-            cmd = ActuatorCommand(seq=seq, cutoff=True, phase=6, safe_mode=True,
-                                  gimbal_pitch_cmd_rad=[0.5, 0.5, 0.5])
-            cmd.stamp.sec = FORGED_STAMP_S
-            forged_commands.publish(cmd)
+    def __init__(self, zulu, config, sets, out: Path, domain: int, topics: dict, intruder: bool):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
 
-    def spin():
-        last_graph = last_forge = 0.0
-        while not stop.is_set():
-            executor.spin_once(timeout_sec=0.01)
-            if time.monotonic() - last_forge > 0.05:
-                last_forge = time.monotonic()
-                forge()
-            if time.monotonic() - last_graph > 0.2:
-                last_graph = time.monotonic()
-                seen_nodes.update(node.get_node_names_and_namespaces())
-                for name, types in node.get_topic_names_and_types():
-                    seen_topics.setdefault(name, set()).update(types)
+        from test_rust_publisher import message_class
 
-    spinner = threading.Thread(target=spin, daemon=True)
-    spinner.start()
-    try:
-        flight = subprocess.run(
-            [zulu, "fly", str(REPO / "launch_configs/nominal_ros2.toml"), "--out", str(out),
-             "--set", f"ros2.domain_id={domain}"],
-            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-            timeout=FLIGHT_TIMEOUT_S,
-        )
-        # Let the last samples in flight arrive.
-        time.sleep(1.0)
-    finally:
-        stop.set()
-        spinner.join()
-        for s in subs:
-            node.destroy_subscription(s)
-        executor.shutdown()
-        ground.destroy_node()
-        node.destroy_node()
-        rclpy.shutdown(context=context)
-    assert flight.returncode == 0, f"the ROS 2 flight failed:\n{flight.stdout[-3000:]}"
-    assert forged["n"] > 10, "the intruder published almost nothing during the flight"
-    reference = tmp_path_factory.mktemp("iox2_flight")
-    iox2 = subprocess.run(
-        [zulu, "fly", str(REPO / "launch_configs/nominal_iox2.toml"), "--out", str(reference)],
-        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-        timeout=FLIGHT_TIMEOUT_S,
-    )
-    assert iox2.returncode == 0, f"the iceoryx2 reference flight failed:\n{iox2.stdout[-3000:]}"
-    return {"got": got, "nodes": seen_nodes, "topics": seen_topics, "out": Path(out),
-            "log": flight.stdout, "reference": Path(reference), "forged": forged["n"]}
+        self.out, self.topics = out, topics
+        self.got = {t: [] for t in topics}  # topic -> [(msg, received_ns)]
+        self.nodes_seen = []                # every sample of the node list
+        self.topics_seen = {}
+        self.forged = 0
+        context = Context()
+        rclpy.init(context=context, domain_id=domain)
+        node = rclpy.create_node("zulu_flight_monitor", context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+
+        def record(msg, info, topic):
+            if ns(stamp_of(msg)) >= 0:  # the monitor hears the intruder too
+                self.got[topic].append((msg, info["received_timestamp"]))
+
+        subs = {t: node.create_subscription(message_class(ty), t, lambda m: None, qos)
+                for t, ty in topics.items()}
+        forge = self._intruder(rclpy, context, executor, message_class) if intruder else None
+        stop = threading.Event()
+
+        def spin():
+            # Takes every sample straight from each subscription (what the executor does per
+            # sample, without its per-sample wait set and coroutine): lockstep flights deliver
+            # tens of thousands of samples a second and this Python shares 2 cores with them.
+            last_graph = last_forge = 0.0
+            while not stop.is_set():
+                idle = True
+                for topic, sub in subs.items():
+                    with sub.handle:
+                        while (taken := sub.handle.take_message(sub.msg_type, False)) is not None:
+                            record(*taken, topic)
+                            idle = False
+                now = time.monotonic()
+                if forge and now - last_forge > 0.05:
+                    last_forge = now
+                    forge()
+                if now - last_graph > 0.2:
+                    last_graph = now
+                    self.nodes_seen.append(node.get_node_names_and_namespaces())
+                    for name, types in node.get_topic_names_and_types():
+                        self.topics_seen.setdefault(name, set()).update(types)
+                if idle:
+                    time.sleep(0.002)
+
+        spinner = threading.Thread(target=spin, daemon=True)
+        spinner.start()
+        try:
+            t0 = time.monotonic()
+            self.flight = subprocess.run(
+                [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),
+                 "--set", f"ros2.domain_id={domain}", "--set", "ros2.monitor_wait_s=15",
+                 *[a for s in sets for a in ("--set", s)]],
+                cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                timeout=FLIGHT_TIMEOUT_S)
+            self.wall_s = time.monotonic() - t0
+            time.sleep(1.0)  # the last samples in flight
+        finally:
+            stop.set()
+            spinner.join()
+            for s in subs.values():
+                node.destroy_subscription(s)
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.shutdown(context=context)
+        assert self.flight.returncode == 0, f"{config} failed:\n{self.flight.stdout[-3000:]}"
+        print(f"{config}: flight {self.wall_s:.1f} s wall, received "
+              f"{ {t: len(v) for t, v in self.got.items()} }")
+        self.config = tomllib.loads((out / "config.toml").read_text())
+
+    def _intruder(self, rclpy, context, executor, message_class):
+        """Plausible-looking commands (right seq range, cutoff, full gimbal) and frames that
+        would poison the FSW's sequence check, on the bus topics themselves."""
+        ground = rclpy.create_node("ground", context=context)
+        executor.add_node(ground)
+        SensorFrame = message_class(BUS_TOPICS["/zulu/sensor_frame"])
+        ActuatorCommand = message_class(BUS_TOPICS["/zulu/actuator_command"])
+        frames = ground.create_publisher(SensorFrame, "/zulu/sensor_frame", 10)
+        commands = ground.create_publisher(ActuatorCommand, "/zulu/actuator_command", 10)
+
+        def forge():
+            self.forged += 1
+            i = self.forged
+            frame = SensorFrame(seq=10**9 + i, stage=1, nav_alt_ft=-1.0)
+            frame.stamp.sec = FORGED_STAMP_S
+            frames.publish(frame)
+            for seq in range(i * 25, i * 25 + 10):
+                cmd = ActuatorCommand(seq=seq, cutoff=True, phase=6, safe_mode=True,
+                                      gimbal_pitch_cmd_rad=[0.5, 0.5, 0.5])
+                cmd.stamp.sec = FORGED_STAMP_S
+                commands.publish(cmd)
+        return forge
+
+    def messages(self, topic):
+        return [m for m, _ in self.got[topic]]
+
+    def streams(self):
+        """Per rate-bearing stream (a topic, or /diagnostics per status name): the stamps (ns)
+        and receive times (ns) of its samples."""
+        out = {}
+        for topic, samples in self.got.items():
+            if topic == "/diagnostics":
+                for msg, rx in samples:
+                    for status in msg.status:
+                        key = f"/diagnostics {status.name}"
+                        out.setdefault(key, []).append((ns(msg.header.stamp), rx))
+            else:
+                out[topic] = [(ns(stamp_of(m)), rx) for m, rx in samples]
+        return out
+
+    def configured_rates_hz(self):
+        """Each stream's rate from the run's resolved config (what docs/ros2.md documents)."""
+        frame = float(self.config["fsw"]["rate_hz"])
+        r = self.config["ros2"]
+        health = frame / self.config["run"]["health_period_frames"]
+        rates = {
+            "/zulu/sensor_frame": frame, "/zulu/actuator_command": frame,
+            "/zulu/fsw_telemetry": min(r["telemetry_rate_hz"], frame),
+            "/zulu/plant_truth": min(r["truth_rate_hz"], frame),
+            "/zulu/imu": min(r["imu_rate_hz"], frame),
+            "/zulu/nav/velocity_ned": min(r["imu_rate_hz"], frame),
+            "/clock": min(r["clock_rate_hz"], frame),
+            "/zulu/fsw/health": health, "/zulu/plant/health": health,
+            "/diagnostics zulu/fsw": health, "/diagnostics zulu/plant": health,
+        }
+        return {k: v for k, v in rates.items() if k.split(" ")[0] in self.topics}
+
+
+def domain_for(offset: int) -> int:
+    """A domain per flight, away from the publisher fixture's (conftest.own_domain_id)."""
+    return (own_domain_id() + offset - 210) % 23 + 210
+
+
+_flights = {}
+
+
+def flight(kind: str, zulu, tmp_path_factory) -> Watched:
+    """Each flight once per module (the tests share them)."""
+    if kind not in _flights:
+        out = tmp_path_factory.mktemp(kind)
+        if kind == "ros2_bus":
+            w = Watched(zulu, "nominal_ros2.toml", LOCKSTEP_RATES, out, domain_for(7),
+                        {**BUS_TOPICS, **MONITOR_TOPICS}, intruder=True)
+        elif kind == "iox2_monitor":
+            w = Watched(zulu, "nominal_iox2.toml", ["ros2.monitor=true", *LOCKSTEP_RATES], out,
+                        domain_for(11), MONITOR_TOPICS, intruder=False)
+        else:
+            w = Watched(zulu, "realtime_iox2.toml",
+                        ["ros2.monitor=true", f"run.duration_s={REALTIME_S}", *LOOSE_TIMING],
+                        out, domain_for(15), MONITOR_TOPICS, intruder=False)
+        _flights[kind] = w
+    return _flights[kind]
+
+
+@pytest.fixture(scope="module", params=["ros2_bus", "iox2_monitor"])
+def watched_flight(request, zulu_bin, tmp_path_factory):
+    return flight(request.param, zulu_bin, tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def realtime_flight(zulu_bin, tmp_path_factory):
+    return flight("realtime", zulu_bin, tmp_path_factory)
 
 
 def flight_rows(out: Path) -> dict:
@@ -153,66 +278,203 @@ def flight_rows(out: Path) -> dict:
         return {round(float(r["t_s"]) * 1e9): r for r in csv.DictReader(f)}
 
 
-def ns(stamp) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
+def angle_diff_deg(a, b):
+    return (a - b + 180.0) % 360.0 - 180.0
 
 
-def test_flight_nodes_were_in_the_graph(watched_flight):
-    assert {("fsw", "/zulu"), ("plant", "/zulu")} <= watched_flight["nodes"], \
-        watched_flight["nodes"]
+def euler_321_deg(q):
+    """phi, theta, psi (deg) of a ROS quaternion (x, y, z, w), body w.r.t. NED."""
+    phi = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x**2 + q.y**2))
+    theta = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
+    psi = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y**2 + q.z**2))
+    return [math.degrees(a) for a in (phi, theta, psi)]
 
 
-@pytest.mark.parametrize("topic,type_name", sorted(FLIGHT_TOPICS.items()))
-def test_flight_topic_was_listed_with_its_type(watched_flight, topic, type_name):
-    assert watched_flight["topics"].get(topic) == {type_name}, watched_flight["topics"]
+# --- the graph ---------------------------------------------------------------------------
+
+def test_each_process_is_one_node_in_the_graph(watched_flight):
+    """/zulu/fsw and /zulu/plant were there, and never twice (one node per process: on a ROS 2
+    bus the monitoring shares the bus node)."""
+    seen = [s for s in watched_flight.nodes_seen if ("fsw", "/zulu") in s]
+    assert seen, watched_flight.nodes_seen[-3:]
+    assert any(("plant", "/zulu") in s for s in seen), seen[-1]
+    for sample in watched_flight.nodes_seen:
+        zulu_nodes = [n for n in sample if n[1] == "/zulu"]
+        assert len(zulu_nodes) == len(set(zulu_nodes)), f"a node name twice: {sample}"
+        assert set(zulu_nodes) <= {("fsw", "/zulu"), ("plant", "/zulu")}, sample
 
 
-@pytest.mark.parametrize("topic", sorted(FLIGHT_TOPICS))
-def test_flight_topic_was_received(watched_flight, topic):
-    assert watched_flight["got"][topic], f"nothing received on {topic}"
+def test_every_topic_was_listed_with_its_type(watched_flight):
+    for topic, type_name in watched_flight.topics.items():
+        assert watched_flight.topics_seen.get(topic) == {type_name}, \
+            (topic, watched_flight.topics_seen.get(topic))
 
 
-def test_commands_carry_the_phase_of_flight_csv(watched_flight):
-    rows = flight_rows(watched_flight["out"])
-    commands = watched_flight["got"]["/zulu/actuator_command"]
-    matched = 0
-    for cmd in commands:
-        row = rows.get(ns(cmd.stamp))
+def test_every_topic_was_received(watched_flight):
+    empty = [t for t, v in watched_flight.got.items() if not v]
+    assert not empty, f"nothing received on {empty}"
+
+
+# --- values against flight.csv -----------------------------------------------------------
+
+def test_truth_altitude_matches_flight_csv(watched_flight):
+    rows = flight_rows(watched_flight.out)
+    truth = watched_flight.messages("/zulu/plant_truth")
+    matched = [(t, rows[ns(t.stamp)]) for t in truth if ns(t.stamp) in rows]
+    assert len(matched) >= 0.9 * len(truth) > 0, f"{len(matched)} of {len(truth)} matched a row"
+    for t, row in matched:
+        assert math.isclose(t.alt_ft, float(row["alt_ft"]), rel_tol=1e-12), (t.seq, row["t_s"])
+    alts = [t.alt_ft for t, _ in matched]
+    assert max(alts) > 500_000, "the truth stream covers the climb to orbit"
+
+
+def test_imu_mirror_attitude_and_units_match_flight_csv(watched_flight):
+    """sensor_msgs/Imu decodes with the stock package; its orientation (nav attitude, with the
+    navigation noise) is flight.csv's attitude within 0.5 deg; a unit quaternion, FRD frame."""
+    rows = flight_rows(watched_flight.out)
+    imus = watched_flight.messages("/zulu/imu")
+    compared = 0
+    for imu in imus:
+        row = rows.get(ns(imu.header.stamp))
         if row is None:
             continue
-        assert PHASES[cmd.phase] == row["phase"], (cmd.seq, cmd.stamp, row["phase"])
-        matched += 1
-    assert matched >= 0.9 * len(commands) > 0, f"{matched} of {len(commands)} matched a row"
-    # Phase transitions seen on ROS 2 are the flight's own, in order.
-    seen = [PHASES[c.phase] for c in commands]
-    transitions = [p for i, p in enumerate(seen) if i == 0 or p != seen[i - 1]]
-    csv_phases = [r["phase"] for r in rows.values()]
-    csv_transitions = [p for i, p in enumerate(csv_phases) if i == 0 or p != csv_phases[i - 1]]
-    assert all(p in csv_transitions for p in transitions), (transitions, csv_transitions)
-    assert {"stage1", "stage2", "stage3"} <= set(transitions), transitions
+        q = imu.orientation
+        assert math.isclose(q.x**2 + q.y**2 + q.z**2 + q.w**2, 1.0, rel_tol=1e-9)
+        assert imu.header.frame_id == "base_link_frd"
+        phi, theta, psi = euler_321_deg(q)
+        want = [float(row[k]) for k in ("phi_deg", "theta_deg", "psi_deg")]
+        if abs(want[1]) > 80:  # near gimbal lock phi and psi trade off
+            continue
+        for got, exp, name in zip((phi, theta, psi), want, ("phi", "theta", "psi")):
+            assert abs(angle_diff_deg(got, exp)) < 0.5, (name, row["t_s"], got, exp)
+        compared += 1
+    assert compared >= 0.5 * len(imus) > 0, f"{compared} of {len(imus)} compared"
+    # Specific force in m/s^2: along the body x axis under thrust, about T/m; at release
+    # (drift) it is small. Max over the flight well above 1 g = 9.8 m/s^2 (stage 3 end).
+    ax = [i.linear_acceleration.x for i in imus]
+    assert 15.0 < max(ax) < 200.0, max(ax)
 
 
-def test_telemetry_estimates_match_flight_csv(watched_flight):
-    rows = flight_rows(watched_flight["out"])
-    telemetry = watched_flight["got"]["/zulu/fsw_telemetry"]
-    compared = 0
+def test_velocity_mirror_is_ned_in_metres_per_second(watched_flight):
+    rows = flight_rows(watched_flight.out)
+    vels = watched_flight.messages("/zulu/nav/velocity_ned")
+    assert vels and all(v.header.frame_id == "ned" for v in vels)
+    # The nav velocity's speed, in m/s, against flight.csv's inertial speed in ft/s at the
+    # same stamp: the same order (they differ by Earth rotation and noise, not by 3.28x).
+    ratios = []
+    for v in vels:
+        row = rows.get(ns(v.header.stamp))
+        if row is not None and float(row["vel_inertial_ft_s"]) > 5000:
+            speed = math.sqrt(v.vector.x**2 + v.vector.y**2 + v.vector.z**2)
+            ratios.append(speed / (float(row["vel_inertial_ft_s"]) * 0.3048))
+    assert ratios, "no velocity sample matched a fast flight.csv row"
+    assert 0.8 < statistics.median(ratios) < 1.2, statistics.median(ratios)
+
+
+def test_phase_transitions_on_ros2_are_the_flights_own(watched_flight):
+    rows = flight_rows(watched_flight.out)
+    telemetry = watched_flight.messages("/zulu/fsw_telemetry")
+    matched = 0
     for tm in telemetry:
         row = rows.get(ns(tm.stamp))
         if row is None:
             continue
+        assert PHASES[tm.phase] == row["phase"], (tm.seq, row["t_s"])
         assert math.isclose(math.degrees(tm.alpha_est_rad), float(row["alpha_est_deg"]),
                             rel_tol=1e-9, abs_tol=1e-9), (tm.seq, row["t_s"])
-        assert PHASES[tm.phase] == row["phase"]
-        compared += 1
-    assert compared > 0, "no telemetry sample matched a flight.csv row"
+        matched += 1
+    assert matched >= 0.9 * len(telemetry) > 0, f"{matched} of {len(telemetry)} matched a row"
+    seen = [PHASES[t.phase] for t in sorted(telemetry, key=lambda t: ns(t.stamp))]
+    transitions = [p for i, p in enumerate(seen) if i == 0 or p != seen[i - 1]]
+    csv_phases = [r["phase"] for r in rows.values()]
+    csv_transitions = [p for i, p in enumerate(csv_phases) if i == 0 or p != csv_phases[i - 1]]
+    assert transitions == csv_transitions, (transitions, csv_transitions)
+    if "/zulu/actuator_command" in watched_flight.got:
+        for cmd in watched_flight.messages("/zulu/actuator_command"):
+            row = rows.get(ns(cmd.stamp))
+            if row is not None:
+                assert PHASES[cmd.phase] == row["phase"], (cmd.seq, row["t_s"])
 
 
-def test_an_intruder_on_the_bus_topics_changes_nothing(watched_flight):
-    """Forged frames and commands from another ROS 2 node reached neither process: the flight
-    is byte-identical to the same mission over iceoryx2, and neither side lost its peer."""
-    ros2_csv = (watched_flight["out"] / "flight.csv").read_bytes()
-    iox2_csv = (watched_flight["reference"] / "flight.csv").read_bytes()
-    assert ros2_csv == iox2_csv, "flight.csv differs from the iceoryx2 flight's"
+def test_clock_and_diagnostics_carry_sim_time(watched_flight):
+    rows = flight_rows(watched_flight.out)
+    clocks = [ns(c.clock) for c in watched_flight.messages("/clock")]
+    assert clocks and all(c in rows for c in clocks), "every /clock value is a frame's sim time"
+    assert clocks == sorted(clocks)
+    by_node = {}
+    for d in watched_flight.messages("/diagnostics"):
+        for s in d.status:
+            by_node.setdefault(s.name, []).append((ns(d.header.stamp), s))
+    assert set(by_node) == {"zulu/fsw", "zulu/plant"}, set(by_node)
+    last_t = max(rows)
+    for name, statuses in by_node.items():
+        stamps = [t for t, _ in statuses]
+        assert max(stamps) >= 0.9 * last_t, (name, max(stamps), last_t)
+        levels = {s.level for _, s in statuses}
+        assert levels <= {b"\x00", b"\x01"}, (name, levels)  # OK / WARN (starting): no error
+        assert statuses[-1][1].message == "finished", (name, statuses[-1][1])
+        assert {kv.key for kv in statuses[-1][1].values} >= {"seq", "frames_received"}
+
+
+# --- rates -------------------------------------------------------------------------------
+
+def sim_rate_hz(stamps_ns):
+    """The rate of a stream in sim time: one over the median step between consecutive
+    distinct stamps (robust to a sample lost on the way)."""
+    s = sorted(set(stamps_ns))
+    steps = [b - a for a, b in zip(s, s[1:])]
+    return 1e9 / statistics.median(steps) if steps else 0.0
+
+
+def test_every_topic_comes_at_its_configured_rate_in_sim_time(watched_flight):
+    streams = watched_flight.streams()
+    rates = watched_flight.configured_rates_hz()
+    last_t = max(flight_rows(watched_flight.out))
+    report, bad = {}, {}
+    for name, want in rates.items():
+        stamps = [t for t, _ in streams.get(name, [])]
+        got = sim_rate_hz(stamps)
+        report[name] = (want, round(got, 2), len(stamps))
+        if abs(got - want) > RATE_TOLERANCE * want:
+            bad[name] = report[name]
+        # Seen across the whole flight, not one burst.
+        elif max(stamps) - min(stamps) < 0.9 * last_t:
+            bad[name] = (*report[name], "span", (max(stamps) - min(stamps)) / 1e9)
+    print(f"sim-time rates (want, got, n): {report}")
+    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}"
+
+
+def test_realtime_flight_delivers_every_topic_at_its_default_rate(realtime_flight):
+    """The wall-clock receive rate (DDS receive timestamps) of each stream is its documented
+    default rate +/- 10%, during a 10 s real-time flight."""
+    streams = realtime_flight.streams()
+    rates = realtime_flight.configured_rates_hz()
+    for name, want in DEFAULT_RATES_HZ.items():
+        assert rates[name] == want, f"{name}: the default rate is no longer the documented one"
+    report, bad = {}, {}
+    for name, want in rates.items():
+        rx = sorted(r for _, r in streams.get(name, []))
+        got = (len(rx) - 1) / ((rx[-1] - rx[0]) * 1e-9) if len(rx) > 2 else 0.0
+        report[name] = (want, round(got, 2), len(rx))
+        # Rate over what arrived; and most of the flight arrived (matching a new rclpy reader
+        # takes ~1 s: the first frames go before it, volatile QoS).
+        if abs(got - want) > RATE_TOLERANCE * want or len(rx) < 0.7 * want * REALTIME_S:
+            bad[name] = report[name]
+    print(f"wall-clock receive rates (want, got, n): {report}")
+    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}"
+
+
+# --- the intruder ------------------------------------------------------------------------
+
+def test_an_intruder_on_the_bus_topics_changes_nothing(zulu_bin, tmp_path_factory):
+    """Forged frames and commands from another ROS 2 node reached neither process: the ROS 2
+    flight is byte-identical to the same mission over iceoryx2, and neither side lost its
+    peer."""
+    ros2 = flight("ros2_bus", zulu_bin, tmp_path_factory)
+    iox2 = flight("iox2_monitor", zulu_bin, tmp_path_factory)
+    assert ros2.forged > 10, "the intruder published almost nothing during the flight"
+    assert (ros2.out / "flight.csv").read_bytes() == (iox2.out / "flight.csv").read_bytes(), \
+        "flight.csv differs from the iceoryx2 flight's"
     for side in ("fsw", "plant"):
-        stats = json.loads((watched_flight["out"] / f"{side}_stats.json").read_text())
+        stats = json.loads((ros2.out / f"{side}_stats.json").read_text())
         assert stats["peer_timeouts"] == 0, (side, stats)

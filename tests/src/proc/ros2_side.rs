@@ -19,7 +19,7 @@ use zulu_msgs::{FswTelemetry, Health, PlantTruth};
 
 use super::monitor_tap::{MonitorTap, Outbound};
 use super::{say, Role};
-use crate::config::ZuluConfig;
+use crate::config::{Mode, ZuluConfig};
 
 /// The side thread sleeps this long when it found nothing to do (no sample queued, nothing
 /// arrived): it bounds an inbound command's extra latency and the queue's fill time.
@@ -282,9 +282,10 @@ impl Ros2Side {
     /// The ROS 2 side of `role`'s process: on the bus node `bus_node` when the bus is ROS 2
     /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on,
     /// on a node `/zulu/<role>` of its own; else inert. Creates every monitoring publisher
-    /// (before the flight, so subscribers can match them first). Then, if `[ros2]
-    /// monitor_wait_s` > 0, waits up to that long for each of them to have a subscriber (a
-    /// recorder started before the run sees it from frame 0; lockstep flights take seconds).
+    /// (before the flight, so subscribers can match them first). Then, in lockstep, if
+    /// `[ros2] monitor_wait_s` > 0, waits up to that long for each of them to have a
+    /// subscriber (a recorder started before the run sees it from frame 0; lockstep flights
+    /// take seconds).
     pub fn new(cfg: &ZuluConfig, role: Role, bus_node: Option<&Ros2Node>) -> Result<Self, String> {
         let who = role.node_name();
         let inert = Self {
@@ -302,7 +303,9 @@ impl Ros2Side {
         };
         let outlets = Outlets::open(&mut node, role, bus_node.is_some())
             .map_err(|e| format!("{who}: ROS 2 side: {e}"))?;
-        if cfg.ros2.monitor_wait_s > 0.0 {
+        // Lockstep only: in real time the frame clock starts at the launcher's epoch whatever
+        // the processes do, so waiting would only cost frames.
+        if cfg.run.mode == Mode::Lockstep && cfg.ros2.monitor_wait_s > 0.0 {
             let deadline = Instant::now() + Duration::from_secs_f64(cfg.ros2.monitor_wait_s);
             while !outlets.all_matched() && Instant::now() < deadline {
                 std::thread::sleep(Duration::from_millis(10));
