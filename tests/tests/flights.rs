@@ -239,9 +239,30 @@ fn iceoryx2_and_ros2_lockstep_flights_are_identical() {
     assert!(oa.status.success(), "{}", stderr(&oa));
     // A domain of its own, so parallel ROS 2 tests never cross-deliver.
     let domain = format!("ros2.domain_id={}", 100 + std::process::id() % 100);
-    let ob = fly("nominal_ros2.toml", &b, &["run.duration_s=6", &domain]);
-    assert!(ob.status.success(), "{}", stderr(&ob));
+    let ob = fly(
+        "nominal_ros2.toml",
+        &b,
+        &[
+            "run.duration_s=6",
+            &domain,
+            "ros2.telemetry_rate_hz=25",
+            "ros2.truth_rate_hz=20",
+        ],
+    );
+    let err = stderr(&ob);
+    assert!(ob.status.success(), "{err}");
     assert_eq!(summary(&b)["run"]["transport"], "ros2");
+    // On the ROS 2 bus the ROS 2 side (on the bus node) publishes telemetry and truth at
+    // their rates and the mirrors; the heartbeats stay the loop's (control traffic), so the
+    // side publishes no /zulu/<node>/health of its own.
+    let fsw = side_line(&err, "fsw");
+    assert!(fsw.contains("/zulu/fsw_telemetry 150,"), "{fsw}");
+    assert!(!fsw.contains("/health"), "{fsw}");
+    let plant = side_line(&err, "plant");
+    for want in ["/zulu/plant_truth 120,", "/zulu/imu 600,", "/clock 600,"] {
+        assert!(plant.contains(want), "{want} not in {plant}");
+    }
+    assert!(!plant.contains("/health"), "{plant}");
     check_flight_csv(&b, 6.0);
     let fa = std::fs::read(a.join("flight.csv")).unwrap();
     let fb = std::fs::read(b.join("flight.csv")).unwrap();
@@ -347,6 +368,14 @@ fn a_restarted_fsw_is_picked_up_again() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// The line in which `who`'s ROS 2 side says what it published.
+fn side_line<'a>(err: &'a str, who: &str) -> &'a str {
+    let head = format!("{who}: ROS 2 side published");
+    err.lines()
+        .find(|l| l.starts_with(&head))
+        .unwrap_or_else(|| panic!("no '{head}' line in:\n{err}"))
+}
+
 #[test]
 fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
     let (a, b) = (out_dir("mon_off"), out_dir("mon_on"));
@@ -370,16 +399,10 @@ fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
     assert!(ob.status.success(), "{err}");
     // 400 frames of 10 ms: each rate's count of sim-time periods, exactly (decimation is by
     // sim time); heartbeats every 10 frames plus the start and finish ones.
-    let fsw = err
-        .lines()
-        .find(|l| l.starts_with("fsw: ROS 2 side published"))
-        .unwrap_or_else(|| panic!("{err}"));
+    let fsw = side_line(&err, "fsw");
     assert!(fsw.contains("/zulu/fsw_telemetry 100,"), "{fsw}");
     assert!(fsw.contains("(0 refused, 0 dropped at the tap)"), "{fsw}");
-    let plant = err
-        .lines()
-        .find(|l| l.starts_with("plant: ROS 2 side published"))
-        .unwrap_or_else(|| panic!("{err}"));
+    let plant = side_line(&err, "plant");
     for want in [
         "/zulu/imu 200,",
         "/zulu/nav/velocity_ned 200,",
