@@ -235,6 +235,12 @@ impl Plant {
         sensors::truth(&self.model, &self.state)
     }
 
+    /// [`Plant::sensors`] and [`Plant::truth`] together, for the cost of one (what the plant
+    /// process publishes every frame).
+    pub fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
+        sensors::sensors_and_truth(&self.model, &self.state)
+    }
+
     /// The full current state (for logs, tests and golden runs).
     pub fn state(&self) -> &PlantState {
         &self.state

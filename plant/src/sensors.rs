@@ -129,6 +129,19 @@ pub fn total_angle_of_attack_rad(v_air_body: &[f64; 3]) -> f64 {
 pub fn sensors(model: &Model, s: &PlantState) -> SensorFrame {
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
+    sensor_frame(s, &nav, &l, f)
+}
+
+/// The sensor frame and the truth record of state `s`, bit for bit those of [`sensors`] and
+/// [`truth`], with the navigation solution and the loads evaluated once for both (they are
+/// most of the cost of each; the plant publishes both every frame).
+pub fn sensors_and_truth(model: &Model, s: &PlantState) -> (SensorFrame, PlantTruth) {
+    let nav = navigation(model, s);
+    let (l, f) = loads_and_specific_force(model, s);
+    (sensor_frame(s, &nav, &l, f), truth_record(s, &nav, &l, f))
+}
+
+fn sensor_frame(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> SensorFrame {
     let e = &s.sensor_errors;
     let w = s.body.omega_body_rad_s;
     let (gp, gy) = engine_positions(s);
@@ -160,6 +173,10 @@ pub fn sensors(model: &Model, s: &PlantState) -> SensorFrame {
 pub fn truth(model: &Model, s: &PlantState) -> PlantTruth {
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
+    truth_record(s, &nav, &l, f)
+}
+
+fn truth_record(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> PlantTruth {
     let rb = &s.body;
     let q = rb.q_body_to_eci;
     let (gp, gy) = engine_positions(s);

@@ -390,3 +390,31 @@ fn gimbal_rate_and_position_limits_hold_in_flight() {
     }
     assert!(reached, "the limit was never reached");
 }
+
+/// The combined output the plant process publishes is bit for bit the two separate ones, with
+/// sensor noise on (the noise is state, drawn per frame) and through both staging events.
+#[test]
+fn sensors_and_truth_are_sensors_and_truth_bit_for_bit() {
+    let mut config = PlantConfig::default();
+    config.sensors.enabled = true;
+    config.sensors.gyro_noise_rad_s = 2e-4;
+    config.sensors.accel_bias_ft_s2 = 0.03;
+    config.sensors.nav_altitude_noise_ft = 10.0;
+    let mut p = plant(config);
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    for k in 0..12_000 {
+        let t = p.time_s();
+        if k % 7 == 0 {
+            let (s, tr) = p.sensors_and_truth();
+            assert_eq!(s, p.sensors(), "sensor frame at {t} s");
+            assert_eq!(tr, p.truth(), "truth at {t} s");
+            assert_eq!(
+                bits(&s.accel_specific_force_ft_s2),
+                bits(&p.sensors().accel_specific_force_ft_s2)
+            );
+            assert_eq!(tr.qbar_psf.to_bits(), p.truth().qbar_psf.to_bits());
+        }
+        p.step_frame(&fsw(t, Some(60.0), Some(100.0))).unwrap();
+    }
+    assert_eq!(p.truth().stage, 3, "flown through both separations");
+}

@@ -250,6 +250,9 @@ pub fn fly<F: FswSection, P: Section>(
             .unwrap_or(serde_json::Value::Null)
     };
     let (plant_stats, fsw_stats) = (read_json("plant_stats.json"), read_json("fsw_stats.json"));
+    // flight.mcap needs only the record files: written on its own thread from here on,
+    // beside the merge, the summary and the plots.
+    let mcap = crate::output::McapJob::start(&out);
     let facts = match merge_flight(&out) {
         Ok(f) => f,
         Err(e) => {
@@ -328,7 +331,7 @@ pub fn fly<F: FswSection, P: Section>(
     )
     .map_err(|e| FlyError::Flight(format!("cannot write summary.json: {e}")))?;
     // flight.mcap, plots/*.png, envelope.md from the records just merged (tests/src/output).
-    if let Err(e) = crate::output::write_run_outputs(&out) {
+    if let Err(e) = crate::output::finish_run_outputs(&out, mcap) {
         problems.push(format!("run outputs: {e}"));
     }
     if !problems.is_empty() {

@@ -28,6 +28,10 @@ pub trait PlantModel {
     fn sensors(&self) -> SensorFrame;
     /// The true state now.
     fn truth(&self) -> PlantTruth;
+    /// Both, as published each frame; a model that shares their work overrides this.
+    fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
+        (self.sensors(), self.truth())
+    }
     /// Integrates one frame with `cmd` applied.
     fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String>;
 }

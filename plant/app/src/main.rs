@@ -26,6 +26,9 @@ impl PlantModel for SixDof {
     fn truth(&self) -> PlantTruth {
         self.0.truth()
     }
+    fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
+        self.0.sensors_and_truth()
+    }
     fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
         self.0.step_frame(cmd).map_err(|e| e.to_string())
     }

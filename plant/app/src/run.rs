@@ -157,8 +157,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         if lc.mode == Mode::Realtime {
             sleep_until_ns(release_ns, stop_requested);
         }
-        let frame = model.sensors();
-        let truth = model.truth();
+        let (frame, truth) = model.sensors_and_truth();
         ep.sensors.publish(&frame).map_err(bus)?;
         let published_ns = monotonic_ns();
         if let Some(p) = ep.truth.as_mut() {

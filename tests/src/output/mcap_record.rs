@@ -191,7 +191,11 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
     let path = dir.join("flight.mcap");
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mcap_err = |e: mcap::McapError| format!("{}: {e}", path.display());
-    let mut w = mcap::Writer::new(BufWriter::with_capacity(1 << 20, file)).map_err(mcap_err)?;
+    // zstd level 1 (the crate's default is 3): ~2x faster to write, ~10 % larger file.
+    let mut w = mcap::WriteOptions::new()
+        .compression_level(1)
+        .create(BufWriter::with_capacity(1 << 20, file))
+        .map_err(mcap_err)?;
     let mut report = McapReport::default();
     let mut pending: Vec<Pending> = Vec::new();
     for (order, src) in SOURCES.iter().enumerate() {

@@ -20,14 +20,66 @@ pub struct OutputReport {
     pub envelope_failures: Vec<String>,
 }
 
+/// `flight.mcap` being written on a thread of its own: it needs only the processes' record
+/// files, so it runs beside the merge, the summary and the plots (the launcher starts it as
+/// soon as the processes have exited; on two cores the outputs take about half the time).
+/// Dropping it waits for the file.
+pub struct McapJob(Option<McapState>);
+
+type McapResult = Result<mcap_record::McapReport, String>;
+
+enum McapState {
+    Running(std::thread::JoinHandle<McapResult>),
+    /// No thread could be had: written on the caller's.
+    Done(McapResult),
+}
+
+impl McapJob {
+    /// Starts writing `dir/flight.mcap` from the record files in `dir`.
+    pub fn start(dir: &Path) -> Self {
+        let _ = std::fs::remove_file(dir.join("flight.mcap"));
+        let owned = dir.to_path_buf();
+        let spawned = std::thread::Builder::new()
+            .name("mcap".into())
+            .spawn(move || mcap_record::write_mcap(&owned));
+        Self(Some(match spawned {
+            Ok(t) => McapState::Running(t),
+            Err(_) => McapState::Done(mcap_record::write_mcap(dir)),
+        }))
+    }
+
+    /// Waits for the file; what was written.
+    pub fn finish(mut self) -> McapResult {
+        match self.0.take() {
+            Some(McapState::Running(t)) => t
+                .join()
+                .map_err(|_| "flight.mcap writer panicked".to_string())?,
+            Some(McapState::Done(r)) => r,
+            None => Err("flight.mcap: finished twice".into()),
+        }
+    }
+}
+
+impl Drop for McapJob {
+    fn drop(&mut self) {
+        if let Some(McapState::Running(t)) = self.0.take() {
+            let _ = t.join();
+        }
+    }
+}
+
 /// Writes `flight.mcap`, `plots/*.png` and `envelope.md` into the run directory `dir`, from
 /// the record files, `flight.csv` and `summary.json` already there. The envelope is reported,
 /// not enforced (dispersed or short runs are not expected to meet it).
 pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
-    let _ = std::fs::remove_file(dir.join("flight.mcap"));
+    finish_run_outputs(dir, McapJob::start(dir))
+}
+
+/// As [`write_run_outputs`], with `flight.mcap` already under way in `mcap`: the plots and
+/// the envelope are drawn while it is written.
+pub fn finish_run_outputs(dir: &Path, mcap: McapJob) -> Result<OutputReport, String> {
     let _ = std::fs::remove_file(dir.join("envelope.md"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));
-    let mcap = mcap_record::write_mcap(dir)?;
     let table = flight_table::FlightTable::read(&dir.join("flight.csv"))?;
     let plots = plots::write_plots(&table, &dir.join("plots"))?;
     let envelope_failures = match envelope::evaluate(dir) {
@@ -40,6 +92,7 @@ pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
         }
         Err(e) => vec![format!("envelope not evaluated: {e}")],
     };
+    let mcap = mcap.finish()?;
     Ok(OutputReport {
         mcap,
         plots,
