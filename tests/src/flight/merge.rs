@@ -137,6 +137,12 @@ fn stamp_s(t: &Table, row: &[f64]) -> Result<f64, String> {
 }
 
 /// Writes `flight.csv` into `dir` from `plant_truth.csv` and `fsw_record.csv`.
+/// `v` in shortest round-trip form (zmij, as the record rows; several times faster than
+/// `{:?}`, and `flight.csv` has 43 floats a row).
+fn push_f64(out: &mut String, v: f64) {
+    out.push_str(zmij::Buffer::new().format(v));
+}
+
 pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
     let truth = Table::read(&dir.join("plant_truth.csv"))?;
     let fsw = Table::read(&dir.join("fsw_record.csv"))?;
@@ -213,22 +219,23 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
         let phase = FlightPhase::from_u8(frow[cphase] as u8)
             .map(|p| p.name())
             .unwrap_or("unknown");
-        let _ = write!(out, "{t:?},{phase}");
+        push_f64(&mut out, t);
+        out.push(',');
+        out.push_str(phase);
         let cell = |out: &mut String, (c, deg): &(usize, bool)| {
             let v = if *deg {
                 trow[*c].to_degrees()
             } else {
                 trow[*c]
             };
-            let _ = write!(out, ",{v:?}");
+            out.push(',');
+            push_f64(out, v);
         };
         head.iter().for_each(|s| cell(&mut out, s));
-        let _ = write!(
-            out,
-            ",{:?},{:?}",
-            frow[calpha].to_degrees(),
-            frow[cbeta].to_degrees()
-        );
+        for v in [frow[calpha].to_degrees(), frow[cbeta].to_degrees()] {
+            out.push(',');
+            push_f64(&mut out, v);
+        }
         tail.iter().for_each(|s| cell(&mut out, s));
         let _ = writeln!(out, ",{}", frow[csafe] as u8);
         facts.rows += 1;
