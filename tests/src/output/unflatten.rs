@@ -5,9 +5,13 @@
 //! struct (fields by name, fixed arrays by index), keeping the dotted path of where it is, and
 //! parses each leaf from the column of that path as the type the struct asks for: the message
 //! comes back bit-exact for every float, without an intermediate JSON value.
+//!
+//! The walk visits the leaves in the same order for every row (the messages have no options
+//! or enums), so the first row's column lookups, by path, are kept as a list of column
+//! indices; every later row takes its leaves by position, with no path built or hashed.
 
 use serde::{de::DeserializeOwned, Serialize};
-use std::cell::RefCell;
+use std::cell::{Cell, OnceCell, RefCell};
 use std::collections::HashMap;
 
 use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, SeqAccess, Visitor};
@@ -19,6 +23,10 @@ pub struct Unflattener<T> {
     index: HashMap<String, usize>,
     /// `prefix` without its trailing dot: the path of `T` itself.
     base: String,
+    /// The header, to name a column in an error.
+    names: Vec<String>,
+    /// Column of each leaf in visiting order, from the first row that deserialized.
+    order: OnceCell<Vec<usize>>,
     _t: std::marker::PhantomData<T>,
 }
 
@@ -43,6 +51,8 @@ impl<T: Serialize + DeserializeOwned + Default> Unflattener<T> {
                 .map(|(i, h)| (h.clone(), i))
                 .collect(),
             base: prefix.trim_end_matches('.').to_string(),
+            names: header.to_vec(),
+            order: OnceCell::new(),
             _t: std::marker::PhantomData,
         })
     }
@@ -50,13 +60,33 @@ impl<T: Serialize + DeserializeOwned + Default> Unflattener<T> {
     /// One message out of one row's cells: `T` deserialized straight from the cells, each
     /// leaf parsed from the column its dotted path names (no intermediate JSON).
     pub fn message(&self, cells: &[&str]) -> Result<T, String> {
-        let path = RefCell::new(self.base.clone());
-        T::deserialize(RowDe {
-            cells,
+        let next = Cell::new(0);
+        if let Some(order) = self.order.get() {
+            let lookup = Lookup::Ordinal {
+                order,
+                next: &next,
+                names: &self.names,
+            };
+            return T::deserialize(RowDe {
+                cells,
+                lookup: &lookup,
+            })
+            .map_err(|e| e.0);
+        }
+        let lookup = Lookup::Path {
             index: &self.index,
-            path: &path,
+            path: RefCell::new(self.base.clone()),
+            seen: RefCell::new(Vec::new()),
+        };
+        let m = T::deserialize(RowDe {
+            cells,
+            lookup: &lookup,
         })
-        .map_err(|e| e.0)
+        .map_err(|e| e.0)?;
+        if let Lookup::Path { seen, .. } = lookup {
+            let _ = self.order.set(seen.into_inner());
+        }
+        Ok(m)
     }
 }
 
@@ -78,25 +108,72 @@ impl de::Error for RowError {
     }
 }
 
-/// A serde deserializer over one record row, positioned at the dotted path in `path`.
+/// How a leaf finds its column.
+enum Lookup<'a> {
+    /// By its dotted path (first row), noting each column in visiting order.
+    Path {
+        index: &'a HashMap<String, usize>,
+        path: RefCell<String>,
+        seen: RefCell<Vec<usize>>,
+    },
+    /// By position in the visiting order the first row noted.
+    Ordinal {
+        order: &'a [usize],
+        next: &'a Cell<usize>,
+        names: &'a [String],
+    },
+}
+
+/// A serde deserializer over one record row, at the leaf position `lookup` tracks.
 #[derive(Clone, Copy)]
 struct RowDe<'a> {
     cells: &'a [&'a str],
-    index: &'a HashMap<String, usize>,
-    path: &'a RefCell<String>,
+    lookup: &'a Lookup<'a>,
 }
 
 impl<'a> RowDe<'a> {
+    /// The column of the leaf being read (and, by position, moves on to the next leaf).
+    fn column(&self) -> Result<usize, RowError> {
+        match self.lookup {
+            Lookup::Path { index, path, seen } => {
+                let path = path.borrow();
+                let col = *index
+                    .get(path.as_str())
+                    .ok_or_else(|| RowError(format!("record has no column `{path}`")))?;
+                seen.borrow_mut().push(col);
+                Ok(col)
+            }
+            Lookup::Ordinal { order, next, .. } => {
+                let k = next.get();
+                next.set(k + 1);
+                order
+                    .get(k)
+                    .copied()
+                    .ok_or_else(|| RowError(format!("leaf {k} has no column (the walk changed)")))
+            }
+        }
+    }
+
+    /// Where the walk is, for an error: the dotted path, or the last column read.
+    fn here(&self) -> String {
+        match self.lookup {
+            Lookup::Path { path, .. } => path.borrow().clone(),
+            Lookup::Ordinal { order, next, names } => next
+                .get()
+                .checked_sub(1)
+                .and_then(|k| order.get(k))
+                .and_then(|&c| names.get(c))
+                .cloned()
+                .unwrap_or_default(),
+        }
+    }
+
     fn cell(&self) -> Result<&'a str, RowError> {
-        let path = self.path.borrow();
-        let col = *self
-            .index
-            .get(path.as_str())
-            .ok_or_else(|| RowError(format!("record has no column `{path}`")))?;
+        let col = self.column()?;
         self.cells
             .get(col)
             .copied()
-            .ok_or_else(|| RowError(format!("row has no cell for column `{path}`")))
+            .ok_or_else(|| RowError(format!("row has no cell for column `{}`", self.here())))
     }
 
     fn parse<V: std::str::FromStr>(&self) -> Result<V, RowError>
@@ -104,26 +181,26 @@ impl<'a> RowDe<'a> {
         V::Err: std::fmt::Display,
     {
         let text = self.cell()?;
-        text.parse::<V>().map_err(|e| {
-            RowError(format!(
-                "cell `{text}` (column `{}`): {e}",
-                self.path.borrow()
-            ))
-        })
+        text.parse::<V>()
+            .map_err(|e| RowError(format!("cell `{text}` (column `{}`): {e}", self.here())))
     }
 
-    /// Runs `f` with `segment` appended to the path.
-    fn child<R>(&self, segment: &str, f: impl FnOnce(RowDe<'a>) -> R) -> R {
-        let len = self.path.borrow().len();
+    /// Runs `f` with `segment` appended to the path (only the first row builds paths).
+    fn child<R>(&self, segment: impl std::fmt::Display, f: impl FnOnce(RowDe<'a>) -> R) -> R {
+        let Lookup::Path { path, .. } = self.lookup else {
+            return f(*self);
+        };
+        let len = path.borrow().len();
         {
-            let mut p = self.path.borrow_mut();
+            use std::fmt::Write as _;
+            let mut p = path.borrow_mut();
             if !p.is_empty() {
                 p.push('.');
             }
-            p.push_str(segment);
+            let _ = write!(p, "{segment}");
         }
         let r = f(*self);
-        self.path.borrow_mut().truncate(len);
+        path.borrow_mut().truncate(len);
         r
     }
 }
@@ -142,7 +219,7 @@ impl<'de, 'a> de::Deserializer<'de> for RowDe<'a> {
     fn deserialize_any<V: Visitor<'de>>(self, _visitor: V) -> Result<V::Value, RowError> {
         Err(RowError(format!(
             "column `{}`: only typed structs, arrays and numbers are recorded",
-            self.path.borrow()
+            self.here()
         )))
     }
 
@@ -152,7 +229,7 @@ impl<'de, 'a> de::Deserializer<'de> for RowDe<'a> {
             "0" | "false" => visitor.visit_bool(false),
             other => Err(RowError(format!(
                 "cell `{other}` (column `{}`): not a bool",
-                self.path.borrow()
+                self.here()
             ))),
         }
     }
@@ -220,9 +297,7 @@ impl<'de, 'a> SeqAccess<'de> for Elements<'a> {
         }
         let i = self.i;
         self.i += 1;
-        self.de
-            .child(&i.to_string(), |d| seed.deserialize(d))
-            .map(Some)
+        self.de.child(i, |d| seed.deserialize(d)).map(Some)
     }
 }
 
@@ -295,6 +370,42 @@ mod tests {
         let mut bad = cells.clone();
         let i = names.iter().position(|n| n == "command.cutoff").unwrap();
         bad[i] = "2";
-        assert!(u.message(&bad).is_err());
+        let e = u.message(&bad).unwrap_err();
+        assert!(e.contains("command.cutoff"), "{e}");
+    }
+
+    /// Later rows, read by leaf position, give the same messages as the first, read by path;
+    /// a bad cell is still named by its column.
+    #[test]
+    fn rows_by_position_equal_rows_by_path() {
+        let msgs: Vec<PlantTruth> = (0..5)
+            .map(|k| PlantTruth {
+                seq: k,
+                alt_ft: 1000.0 * k as f64 + 0.1,
+                quat_body_to_eci: [1.0, 0.0, 0.0, k as f64 * 1e-3],
+                stage: (k % 3) as u8 + 1,
+                ..Default::default()
+            })
+            .collect();
+        let (names, _) = columns(&msgs[0]);
+        let u = Unflattener::<PlantTruth>::new(&names, "").unwrap();
+        for m in &msgs {
+            let (_, vals) = columns(m);
+            let cells: Vec<&str> = vals.iter().map(String::as_str).collect();
+            assert_eq!(
+                format!("{:?}", u.message(&cells).unwrap()),
+                format!("{m:?}")
+            );
+        }
+        assert!(u.order.get().is_some(), "the first row noted the order");
+        let (_, vals) = columns(&msgs[1]);
+        let mut cells: Vec<&str> = vals.iter().map(String::as_str).collect();
+        let i = names
+            .iter()
+            .position(|n| n == "quat_body_to_eci.3")
+            .unwrap();
+        cells[i] = "x";
+        let e = u.message(&cells).unwrap_err();
+        assert!(e.contains("quat_body_to_eci.3"), "{e}");
     }
 }
