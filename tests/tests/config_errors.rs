@@ -106,6 +106,19 @@ fn out_of_range_values_say_what_is_allowed() {
         &["timing.inject_stall_ms", "0 ..= 1000 ms"],
     );
     has(
+        &refuse("[timing]\nfsw_lead_us = 9000\n", &[]),
+        &["timing.fsw_lead_us", "9000", "0 ..= 5000 us"],
+    );
+    // At 400 Hz a frame is 2.5 ms: the lead may be at most half of it.
+    has(
+        &refuse("[timing]\nfsw_lead_us = 2000\n", &["fsw.rate_hz=400"]),
+        &["timing.fsw_lead_us", "2000", "0 ..= 1250 us (at most half a frame)"],
+    );
+    has(
+        &refuse("[timing]\npoll_spin_us = -1\n", &[]),
+        &["timing.poll_spin_us", "0 ..= 10000 us"],
+    );
+    has(
         &refuse("[cores]\nfsw_core = 64\n", &[]),
         &["cores.fsw_core", "64"],
     );

@@ -188,9 +188,11 @@ fn a_20_s_realtime_iceoryx2_flight_has_no_deadline_miss_and_meets_the_default_bu
         "jitter {} over budget {jitter_budget_us}",
         t["release_jitter_us"]
     );
-    // The answer is back inside the frame (10 ms) by a wide margin: the FSW releases a
-    // quarter frame after the plant publishes, so the latency is that offset plus compute.
+    // The answer is back inside the frame (10 ms), and typically within microseconds: the
+    // FSW is released before the plant publishes and polls for the frame (issue 6's goal:
+    // median <= 10 us on iceoryx2).
     assert!(f(&t, &["sensor_to_command_us", "max"]) < 9_500.0, "{t}");
+    assert!(f(&t, &["sensor_to_command_us", "p50"]) <= 10.0, "{t}");
 
     for png in [
         "timing_release_jitter_us.png",
@@ -235,8 +237,8 @@ fn an_injected_15_ms_stall_is_exactly_one_deadline_miss_counted_and_reported() {
     assert_eq!(f(&t, &["deadline_misses"]), 1.0, "{t}");
     assert_eq!(f(&t, &["overruns"]), 1.0, "{t}");
     // The stalled cycle's command reaches the plant during the next frame: late, counted.
-    // The stall (15 ms from a release 2.5 ms into the frame) ends before the release after
-    // next, so no release is skipped and the next cycle finds only its own frame.
+    // The stall (15 ms from a release 0.2 ms before the frame) ends before the release
+    // after next, so no release is skipped and the next cycle finds only its own frame.
     assert_eq!(f(&t, &["late_commands"]), 1.0, "{t}");
     assert_eq!(f(&t, &["missed_releases"]), 0.0, "{t}");
     assert_eq!(f(&t, &["frames_skipped"]), 0.0, "{t}");

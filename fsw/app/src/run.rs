@@ -5,8 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    make_realtime, monotonic_ns, pin_current_thread, poll_until, sleep_until_ns, stop_requested,
-    EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus,
+    make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until, sleep_until_ns,
+    stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats,
+    PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
@@ -51,6 +52,9 @@ struct FswTiming {
     overrun: bool,
     had_frame: bool,
 }
+
+/// Real time: the poll period of a wait for the sensor frame once its spin is over.
+const NAP_NS: u64 = 50_000;
 
 fn bus(e: BusError) -> String {
     e.to_string()
@@ -149,7 +153,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         if stop_requested() {
             break "stopped by signal".to_string();
         }
-        let release_ns = lc.epoch_ns + lc.fsw_release_offset_ns + k * lc.frame_ns;
+        let release_ns = lc.fsw_release_ns(k);
         let woke_ns;
         let wake = match lc.mode {
             Mode::Lockstep => {
@@ -170,24 +174,34 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 w
             }
             Mode::Realtime => {
+                // Released a lead before the plant's frame, then waiting on the frame itself
+                // (spin, then naps), up to the time its command is due back at the plant:
+                // the answer leaves within microseconds of the publish.
                 sleep_until_ns(release_ns, stop_requested);
                 woke_ns = monotonic_ns();
-                // The newest frame, without blocking; older ones are skipped and counted.
-                let mut newest = None;
-                loop {
-                    match sensors.try_recv() {
-                        Ok(Some(f)) => {
-                            if newest.is_some() {
-                                stats.frames_skipped += 1;
+                let spin_until = lc.frame_release_ns(k) + lc.poll_spin_ns;
+                let got = poll_rt(spin_until, lc.command_due_ns(k), NAP_NS, || {
+                    // Frame k or newer, the newest; older ones are skipped and counted: a
+                    // frame before k was due back at the plant before this release, so
+                    // answering it would only be a late command.
+                    let mut latest = None;
+                    loop {
+                        match sensors.try_recv() {
+                            Ok(Some(f)) if f.seq < k => stats.frames_skipped += 1,
+                            Ok(Some(f)) => {
+                                if latest.is_some() {
+                                    stats.frames_skipped += 1;
+                                }
+                                latest = Some(f);
                             }
-                            newest = Some(f);
+                            Ok(None) => return latest.map(Ok),
+                            Err(e) => return Some(Err(e.to_string())),
                         }
-                        Ok(None) => break,
-                        Err(e) => return Err(format!("fsw: {e}")),
                     }
-                }
-                match newest {
-                    Some(f) => Some(Wake::Frame(f)),
+                });
+                match got {
+                    Some(Ok(f)) => Some(Wake::Frame(f)),
+                    Some(Err(e)) => return Err(format!("fsw: {e}")),
                     None => plant_finished(&mut plant_health).then_some(Wake::PlantFinished),
                 }
             }
@@ -279,16 +293,22 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         }
         let end_ns = monotonic_ns();
         let mut overrun = false;
+        let mut next_k = k + 1;
         if lc.mode == Mode::Realtime {
             let next_release = release_ns + lc.frame_ns;
             if end_ns > next_release {
                 overrun = true;
                 stats.overruns += 1;
-                // Releases that already passed are skipped, and counted.
-                let behind = (end_ns - release_ns) / lc.frame_ns;
-                stats.missed_releases += behind.saturating_sub(1);
-                k += behind.saturating_sub(1);
+                // Releases that already passed are skipped (the next cycle starts at once).
+                next_k = k + ((end_ns - release_ns) / lc.frame_ns).max(1);
             }
+            // A cycle that answered a newer frame than its own (it woke late) has done that
+            // frame's cycle too: the next one waits for the frame after it.
+            if had_frame {
+                next_k = next_k.max(last_seq + 1);
+            }
+            // Every release that gets no cycle of its own is counted, never silent.
+            stats.missed_releases += next_k - k - 1;
         }
         if let Some(t) = timing_rec.as_mut() {
             t.push(FswTiming {
@@ -299,7 +319,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 had_frame,
             });
         }
-        k += 1;
+        k = next_k;
     };
     stats.end_reason = end_reason;
     stats.peer_timeouts = watch.timeouts;

@@ -5,8 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    make_realtime, monotonic_ns, pin_current_thread, poll_until, sleep_until_ns, stop_requested,
-    EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus,
+    make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until, sleep_until_ns,
+    stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats,
+    PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
@@ -52,6 +53,9 @@ struct PlantTiming {
     sensor_to_command_ns: i64,
     deadline_miss: bool,
 }
+
+/// Real time: the poll period of a wait for the command once its spin is over.
+const NAP_NS: u64 = 50_000;
 
 fn bus(e: BusError) -> String {
     e.to_string()
@@ -153,7 +157,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         if stop_requested() {
             break "stopped by signal".to_string();
         }
-        let release_ns = lc.epoch_ns + k * lc.frame_ns;
+        let release_ns = lc.frame_release_ns(k);
         if lc.mode == Mode::Realtime {
             sleep_until_ns(release_ns, stop_requested);
         }
@@ -229,11 +233,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 }
             },
             Mode::Realtime => {
-                // Nothing can come back before the FSW's release: sleep until then, then
-                // poll (so the plant's core is busy microseconds, not most of the frame).
-                sleep_until_ns(release_ns + lc.fsw_release_offset_ns, stop_requested);
-                let deadline = release_ns + lc.frame_ns.saturating_sub(lc.frame_ns / 20);
-                let got = poll_until(deadline, || take(&mut stats));
+                // The FSW is already waiting on this frame: poll for its answer right away
+                // (spin, then naps), up to the time the command is due.
+                let spin_until = published_ns + lc.poll_spin_ns;
+                let got = poll_rt(spin_until, lc.command_due_ns(k), NAP_NS, || {
+                    take(&mut stats)
+                });
                 if got.is_none() {
                     if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
                         log.say(format!(

@@ -148,6 +148,16 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
         self.ros2.check().map_err(Checked::Range)?;
         self.cores.check().map_err(Checked::Range)?;
         self.fsw.check().map_err(|r| Checked::Library("fsw", r))?;
+        // The FSW's lead before the plant's frame must leave it the rest of its frame.
+        let half_frame_us = self.frame_dt_s() * 1e6 / 2.0;
+        in_range(
+            "timing.fsw_lead_us",
+            self.timing.fsw_lead_us,
+            0.0,
+            half_frame_us.min(5000.0),
+            "us (at most half a frame)",
+        )
+        .map_err(Checked::Range)?;
         self.plant
             .check()
             .map_err(|r| Checked::Library("plant", r))?;

@@ -133,9 +133,12 @@ pub struct TimingConfig {
     pub allowed_deadline_misses: u64,
     /// FSW cycles allowed to end after their next release time.
     pub allowed_overruns: u64,
-    /// The FSW releases this fraction of a frame after the plant publishes the frame, so
-    /// the command is back before the plant integrates.
-    pub fsw_release_offset_frac: f64,
+    /// The FSW is released this long before the plant's frame release (us) and polls for
+    /// the sensor frame, so it answers within microseconds of the plant's publish.
+    pub fsw_lead_us: f64,
+    /// How long each side busy-spins waiting for its peer's message (us) before it polls
+    /// with short sleeps instead (up to its deadline).
+    pub poll_spin_us: f64,
     /// Test only: sim time at which one FSW cycle stalls (s); negative: never.
     pub inject_stall_at_s: f64,
     /// Test only: length of that stall (ms).
@@ -149,7 +152,8 @@ impl Default for TimingConfig {
             jitter_budget_us: 2000.0,
             allowed_deadline_misses: 0,
             allowed_overruns: 0,
-            fsw_release_offset_frac: 0.25,
+            fsw_lead_us: 200.0,
+            poll_spin_us: 1000.0,
             inject_stall_at_s: -1.0,
             inject_stall_ms: 0.0,
         }
@@ -186,6 +190,10 @@ impl TimingConfig {
             1e9,
             "",
         )?;
+        // The upper bound of `fsw_lead_us` also depends on the frame: see
+        // `LaunchConfig::check` (at most half a frame).
+        in_range("timing.fsw_lead_us", self.fsw_lead_us, 0.0, 5000.0, "us")?;
+        in_range("timing.poll_spin_us", self.poll_spin_us, 0.0, 10000.0, "us")?;
         in_range(
             "timing.inject_stall_at_s",
             self.inject_stall_at_s,

@@ -34,8 +34,11 @@ pub struct LoopConfig {
     pub connect_timeout_ns: u64,
     /// CLOCK_MONOTONIC of frame 0's release (real time).
     pub epoch_ns: u64,
-    /// The FSW releases this long after the plant publishes a frame (real time, ns).
-    pub fsw_release_offset_ns: u64,
+    /// The FSW is released this long before the plant's frame release and polls for the
+    /// frame (real time, ns).
+    pub fsw_lead_ns: u64,
+    /// How long a real-time wait for the peer busy-spins before it naps between polls (ns).
+    pub poll_spin_ns: u64,
     pub core: i32,
     pub sched_fifo: bool,
     pub fifo_priority: i32,
@@ -77,7 +80,8 @@ impl LoopConfig {
             health_period_frames: cfg.run.health_period_frames,
             connect_timeout_ns: (cfg.run.connect_timeout_s * 1e9) as u64,
             epoch_ns,
-            fsw_release_offset_ns: (cfg.timing.fsw_release_offset_frac * frame_ns as f64) as u64,
+            fsw_lead_ns: (cfg.timing.fsw_lead_us * 1e3) as u64,
+            poll_spin_ns: (cfg.timing.poll_spin_us * 1e3) as u64,
             core: match role {
                 Role::Fsw => cfg.cores.fsw_core,
                 Role::Plant => cfg.cores.plant_core,
@@ -90,5 +94,26 @@ impl LoopConfig {
             inject_stall_ns: (cfg.timing.inject_stall_ms * 1e6) as u64,
             bus_monitoring: cfg.run.transport != crate::config::Transport::Ros2,
         }
+    }
+}
+
+impl LoopConfig {
+    /// CLOCK_MONOTONIC of the plant's release of frame `seq` (real time): it publishes the
+    /// frame's sensors then. Absolute, never accumulated: lateness does not drift.
+    pub fn frame_release_ns(&self, seq: u64) -> u64 {
+        self.epoch_ns + seq * self.frame_ns
+    }
+
+    /// When the command for frame `seq` is due back at the plant: the plant integrates then
+    /// (5 % of the frame before the next release), holding the previous command if it has
+    /// none. One definition for both processes: the plant counts a miss past it, the FSW
+    /// counts a command it sends past it.
+    pub fn command_due_ns(&self, seq: u64) -> u64 {
+        self.frame_release_ns(seq) + self.frame_ns - self.frame_ns / 20
+    }
+
+    /// The FSW's release for frame `seq`: [`Self::fsw_lead_ns`] before the plant's.
+    pub fn fsw_release_ns(&self, seq: u64) -> u64 {
+        self.frame_release_ns(seq).saturating_sub(self.fsw_lead_ns)
     }
 }

@@ -66,3 +66,34 @@ pub fn poll_until<T>(deadline_ns: u64, mut poll: impl FnMut() -> Option<T>) -> O
         }
     }
 }
+
+/// Real-time wait for a peer's message: busy-polls (no syscall, so a message is seen within
+/// a poll's time of its arrival) until `spin_until_ns`, then polls every `nap_ns` with an
+/// absolute sleep, until `poll` returns `Some`, a stop is requested or `deadline_ns` passes.
+/// The spin covers the normal case (the peer answers in microseconds); the naps keep a
+/// SCHED_FIFO thread from holding its core for a whole frame when the peer is late or gone.
+pub fn poll_rt<T>(
+    spin_until_ns: u64,
+    deadline_ns: u64,
+    nap_ns: u64,
+    mut poll: impl FnMut() -> Option<T>,
+) -> Option<T> {
+    let mut spins = 0u32;
+    loop {
+        if let Some(v) = poll() {
+            return Some(v);
+        }
+        spins = spins.wrapping_add(1);
+        if spins % 16 != 0 {
+            std::hint::spin_loop();
+            continue;
+        }
+        let now = monotonic_ns();
+        if now >= deadline_ns || stop_requested() {
+            return None;
+        }
+        if now >= spin_until_ns {
+            sleep_until_ns((now + nap_ns).min(deadline_ns), stop_requested);
+        }
+    }
+}
