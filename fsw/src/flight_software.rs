@@ -305,8 +305,9 @@ impl FlightSoftware {
     }
 
     /// Telemetry of the last cycle. The real-time counters (`overruns`, `frames_skipped`,
-    /// `telemetry_dropped`, `cycle_time_ns`, `max_cycle_time_ns`) belong to the process that
-    /// runs the loop and are left at zero here.
+    /// `telemetry_dropped`, `cycle_time_ns`, `max_cycle_time_ns`, `deadline_misses`,
+    /// `missed_releases`, `publish_failures`) belong to the process that runs the loop and
+    /// are left at zero here.
     pub fn telemetry(&self) -> FswTelemetry {
         self.telemetry
     }

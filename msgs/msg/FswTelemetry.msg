@@ -61,3 +61,10 @@ uint64 telemetry_dropped
 uint64 cycle_time_ns
 # Largest cycle compute time so far (ns).
 uint64 max_cycle_time_ns
+# Commands sent after the time their frame was due back at the plant (real-time mode; the
+# FSW's own view on the shared CLOCK_MONOTONIC).
+uint64 deadline_misses
+# Releases that got no cycle of their own (overruns, late wake-ups; real-time mode).
+uint64 missed_releases
+# Publishes of the FSW's own messages that the transport refused (counted, not fatal).
+uint64 publish_failures

@@ -65,4 +65,11 @@ pub struct FswTelemetry {
     pub cycle_time_ns: u64,
     /// Largest cycle compute time so far (ns).
     pub max_cycle_time_ns: u64,
+    /// Commands the FSW sent after the time their frame was due back at the plant (real
+    /// time; its own view on the shared CLOCK_MONOTONIC; the plant's count is authoritative).
+    pub deadline_misses: u64,
+    /// Releases that got no cycle of their own (overruns, late wake-ups; real time).
+    pub missed_releases: u64,
+    /// Publishes of the FSW's own messages that the transport refused (counted, not fatal).
+    pub publish_failures: u64,
 }

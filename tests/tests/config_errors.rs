@@ -112,7 +112,11 @@ fn out_of_range_values_say_what_is_allowed() {
     // At 400 Hz a frame is 2.5 ms: the lead may be at most half of it.
     has(
         &refuse("[timing]\nfsw_lead_us = 2000\n", &["fsw.rate_hz=400"]),
-        &["timing.fsw_lead_us", "2000", "0 ..= 1250 us (at most half a frame)"],
+        &[
+            "timing.fsw_lead_us",
+            "2000",
+            "0 ..= 1250 us (at most half a frame)",
+        ],
     );
     has(
         &refuse("[timing]\npoll_spin_us = -1\n", &[]),

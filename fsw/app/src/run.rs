@@ -25,8 +25,14 @@ pub struct FswStats {
     pub peer_recoveries: u64,
     pub frames_skipped: u64,
     pub overruns: u64,
-    /// Real time: releases that passed while a cycle overran (never silent).
+    /// Real time: releases that got no cycle of their own (an overrun, a late wake-up).
     pub missed_releases: u64,
+    /// Real time: commands sent after the time their frame was due back at the plant (the
+    /// FSW's own view; the plant's `deadline_misses` is authoritative).
+    pub deadline_misses: u64,
+    /// Publishes the transport refused: counted, said once, not fatal (a lockstep command
+    /// excepted).
+    pub publish_failures: u64,
     pub records_dropped: u64,
     /// Heartbeats the health recorder could not take (real time only; lockstep waits).
     pub health_records_dropped: u64,
@@ -49,8 +55,12 @@ struct FswTiming {
     release_jitter_ns: u64,
     /// Sensor frame taken to command sent (ns); 0 when no frame was there.
     compute_ns: u64,
+    /// The control law's share of it (`step`, ns): the rest is the command's publish.
+    step_ns: u64,
     overrun: bool,
     had_frame: bool,
+    /// The command left after its frame's due time (or could not be sent).
+    deadline_miss: bool,
 }
 
 /// Real time: the poll period of a wait for the sensor frame once its spin is over.
@@ -58,6 +68,32 @@ const NAP_NS: u64 = 50_000;
 
 fn bus(e: BusError) -> String {
     e.to_string()
+}
+
+/// The FSW's publish failures. A refused publish of telemetry or a heartbeat loses that
+/// sample only, so it is counted and said once, and the flight goes on. A refused real-time
+/// command is counted too: the plant holds the previous command and counts the miss, as for
+/// any late answer. In lockstep a refused command is fatal: the plant waits for every answer,
+/// and a flight that lost one is no longer the deterministic flight lockstep promises.
+#[derive(Default)]
+struct Published {
+    failures: u64,
+    said: bool,
+}
+
+impl Published {
+    /// Whether `r` went out; a failure is counted, and said the first time.
+    fn check(&mut self, what: &str, r: Result<(), BusError>, log: &mut EventLog) -> bool {
+        let Err(e) = r else { return true };
+        self.failures += 1;
+        if !self.said {
+            self.said = true;
+            log.say(format!(
+                "fsw: warning: {what} publish refused: {e} (counted in publish_failures; said once)"
+            ));
+        }
+        false
+    }
 }
 
 enum Wake {
@@ -138,6 +174,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut watch = PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, monotonic_ns());
     let mut last_seq = 0u64;
     let mut last_stamp = zulu_msgs::Time::default();
+    let mut published = Published::default();
     let mut stall_pending = lc.inject_stall_at_s >= 0.0 && lc.inject_stall_ns > 0;
     let mut k: u64 = 0;
 
@@ -208,6 +245,8 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         };
         stats.cycles += 1;
         let mut compute_ns = 0;
+        let mut step_ns = 0;
+        let mut deadline_miss = false;
         let mut had_frame = false;
         match wake {
             Some(Wake::PlantFinished) => break "plant finished the flight".to_string(),
@@ -231,9 +270,19 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                         std::hint::spin_loop();
                     }
                 }
+                let step_start_ns = monotonic_ns();
                 let cmd = fc.step(&frame);
-                commands.publish(&cmd).map_err(bus)?;
+                step_ns = monotonic_ns() - step_start_ns;
+                let sent = commands.publish(&cmd);
                 let sent_ns = monotonic_ns();
+                if lc.mode == Mode::Lockstep {
+                    sent.map_err(bus)?;
+                } else if !published.check("command", sent, &mut log)
+                    || sent_ns > lc.command_due_ns(frame.seq)
+                {
+                    deadline_miss = true;
+                    stats.deadline_misses += 1;
+                }
                 compute_ns = sent_ns - taken_ns;
                 stats.frames_stepped += 1;
                 stats.max_cycle_time_ns = stats.max_cycle_time_ns.max(compute_ns);
@@ -244,6 +293,9 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 tlm.max_cycle_time_ns = stats.max_cycle_time_ns;
                 tlm.overruns = stats.overruns;
                 tlm.frames_skipped = stats.frames_skipped;
+                tlm.deadline_misses = stats.deadline_misses;
+                tlm.missed_releases = stats.missed_releases;
+                tlm.publish_failures = published.failures;
                 tlm.telemetry_dropped = rec.dropped() + tap.as_ref().map_or(0, |t| t.dropped());
                 if let Some(t) = tap.as_mut() {
                     t.telemetry(&tlm);
@@ -251,7 +303,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 // Lockstep publishes telemetry from the loop; in real time the loop only
                 // queues it (records), never calling a transport it does not need for control.
                 if let (Mode::Lockstep, Some(p)) = (lc.mode, telemetry.as_mut()) {
-                    p.publish(&tlm).map_err(bus)?;
+                    published.check("telemetry", p.publish(&tlm), &mut log);
                 }
                 rec.push(FswRecord {
                     telemetry: tlm,
@@ -285,8 +337,10 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
             peer_recoveries: watch.recoveries,
         };
         if let Some(h) = health.tick(k, last_stamp, state, peer) {
-            health_pub.publish(&h).map_err(bus)?;
-            health_rec.push(h);
+            // A refused heartbeat was never on the bus: not recorded either.
+            if published.check("heartbeat", health_pub.publish(&h), &mut log) {
+                health_rec.push(h);
+            }
             if let Some(t) = tap.as_mut() {
                 t.health(&h);
             }
@@ -315,8 +369,10 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 seq: last_seq,
                 release_jitter_ns: woke_ns.saturating_sub(release_ns),
                 compute_ns,
+                step_ns,
                 overrun,
                 had_frame,
+                deadline_miss,
             });
         }
         k = next_k;
@@ -327,13 +383,15 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     stats.records_dropped = rec.dropped();
     let bye = health.tick(k, last_stamp, NodeState::Finished, PeerStats::default());
     if let Some(h) = bye {
-        health_pub.publish(&h).map_err(bus)?;
-        health_rec.push(h);
+        if published.check("heartbeat", health_pub.publish(&h), &mut log) {
+            health_rec.push(h);
+        }
         if let Some(t) = tap.as_mut() {
             t.health(&h);
         }
     }
     stats.health_records_dropped = health_rec.dropped();
+    stats.publish_failures = published.failures;
     log.finish();
     rec.finish().map_err(|e| format!("fsw: record: {e}"))?;
     health_rec

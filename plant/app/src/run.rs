@@ -254,14 +254,24 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             return Err(format!("plant: {e}"));
         }
         let received_ns = monotonic_ns();
+        if answer.is_some() && watch.heard(received_ns) == Some(PeerEvent::Recovered) {
+            log.say(format!(
+                "plant: FSW back at t = {:.2} s",
+                frame.stamp.as_secs_f64()
+            ));
+        }
+        // Real time: an answer first seen after its due time (the plant itself looked late,
+        // descheduled) is too late for this frame all the same: held and counted, as a miss
+        // and as a late command, so a miss never depends on when the plant got to look.
+        let answer = match answer {
+            Some(_) if lc.mode == Mode::Realtime && received_ns > lc.command_due_ns(k) => {
+                stats.late_commands += 1;
+                None
+            }
+            a => a,
+        };
         let cmd = match answer {
             Some(c) => {
-                if watch.heard(received_ns) == Some(PeerEvent::Recovered) {
-                    log.say(format!(
-                        "plant: FSW back at t = {:.2} s",
-                        frame.stamp.as_secs_f64()
-                    ));
-                }
                 last_accepted = Some(c.seq);
                 last_cmd = c;
                 stats.commands_accepted += 1;
