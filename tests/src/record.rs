@@ -74,6 +74,8 @@ impl<T: Serialize + Send + 'static> RecordSink<T> {
         let writer = std::thread::Builder::new()
             .name("recorder".into())
             .spawn(move || {
+                // Never in a real-time loop's way (the thread inherits the loop's SCHED_FIFO).
+                crate::proc::leave_realtime();
                 let mut out = BufWriter::with_capacity(1 << 20, file);
                 let mut rows = 0u64;
                 let mut line = String::with_capacity(4096);

@@ -22,7 +22,7 @@ pub use health::{HealthReporter, PeerStats};
 pub use loop_config::{LoopConfig, Role};
 pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
-pub use realtime::{make_realtime, pin_current_thread, RtStatus};
+pub use realtime::{leave_realtime, make_realtime, pin_current_thread, RtStatus};
 pub use ros2_side::{
     ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side, SideStats, SIDE_IDLE_SLEEP,
 };

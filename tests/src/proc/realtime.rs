@@ -57,3 +57,22 @@ pub fn make_realtime(priority: i32, sched_fifo: bool, lock_memory: bool, status:
         }
     }
 }
+
+/// For a helper thread of a real-time process (a recorder's writer): back to SCHED_OTHER and
+/// free to run on any CPU. A thread inherits its creator's policy and pinning, and a
+/// SCHED_FIFO thread of the loop's own priority is not preempted when the loop's release
+/// comes: a writer flushing its buffer would delay the release. As SCHED_OTHER it only gets
+/// the time the loops leave. Best effort: a failure leaves the thread as it was.
+pub fn leave_realtime() {
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: plain syscalls on the calling thread with valid arguments.
+    unsafe {
+        libc::sched_setscheduler(0, libc::SCHED_OTHER, &param);
+        let cpus = libc::sysconf(libc::_SC_NPROCESSORS_ONLN).max(1) as usize;
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        for c in 0..cpus.min(libc::CPU_SETSIZE as usize) {
+            libc::CPU_SET(c, &mut set);
+        }
+        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
+    }
+}
