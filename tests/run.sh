@@ -25,8 +25,10 @@ cargo fmt --all -- --check
 echo "== cargo test (workspace, release: the flight tests fly whole missions)"
 cargo test --workspace --release --locked
 
-# Real-time budget tests (issue 6, docs/timing.md) need a host that can schedule a 100 Hz
-# SCHED_FIFO loop on time; opt in on one. They fly alone, after everything else.
+# The workspace run above already flies one short real-time flight (a stall that must be
+# recorded, counted and reported: timing_realtime.rs, safe on any host). The strict budget
+# tests (issue 6, docs/timing.md) need a host that can schedule a 100 Hz SCHED_FIFO loop on
+# time; opt in on one. They fly alone, after everything else.
 if [[ "${ZULU_REALTIME_TESTS:-0}" == 1 ]]; then
   echo "== real-time budget tests (ZULU_REALTIME_TESTS=1)"
   cargo test --release --locked -p zulu --test timing_realtime -- --ignored --test-threads=1

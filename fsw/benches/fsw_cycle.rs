@@ -1,11 +1,13 @@
 //! One FSW control cycle (`FlightSoftware::step`), target median <= 5 us on the project
 //! machine. Two cases side by side: an accepted frame walking through the flight (drift,
 //! stage 1, stage 2, stage 3; the FSW is re-cloned every 300 s of flight outside the cycle
-//! so stamps stay monotonic), and a rejected (duplicate) frame.
+//! so stamps stay monotonic), a rejected (duplicate) frame, and the accepted frame with L1/L2
+//! evicted before each cycle (what the real-time loop, asleep between cycles, sees).
 //!
 //! Run: `cargo bench -p zulu_fsw --bench fsw_cycle`.
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use zulu_fsw::{
@@ -106,6 +108,41 @@ fn bench_cycle(c: &mut Criterion) {
         let dup = frames[2999];
         g.bench_function("rejected_duplicate_frame", |b| {
             b.iter(|| black_box(fsw.step(black_box(&dup))))
+        });
+    }
+    {
+        // The real-time loop's case: the FSW sleeps ~10 ms between cycles while other work
+        // (its recorders, other processes, the host) runs on its core, so a cycle starts with
+        // caches that no longer hold its state, tables and code. An 8 MiB write between the
+        // timed cycles (not timed) evicts L1 and L2 (2 MiB per core here) as that does; L3
+        // keeps the data, so this is a lower bound of a cold cycle. Few, short samples: each
+        // timed cycle costs an eviction of ~0.1 ms.
+        let mut fsw = base.clone();
+        let mut k = 0usize;
+        let mut evict = vec![0u8; 8 << 20];
+        g.sample_size(10)
+            .warm_up_time(Duration::from_millis(200))
+            .measurement_time(Duration::from_secs(1));
+        g.bench_function("accepted_frame_cold_cache", |b| {
+            b.iter_custom(|iters| {
+                let mut timed = Duration::ZERO;
+                for _ in 0..iters {
+                    if k == frames.len() {
+                        k = 0;
+                        fsw = base.clone();
+                    }
+                    for i in (0..evict.len()).step_by(64) {
+                        evict[i] = evict[i].wrapping_add(1);
+                    }
+                    black_box(&evict);
+                    let t0 = Instant::now();
+                    let cmd = fsw.step(black_box(&frames[k]));
+                    timed += t0.elapsed();
+                    black_box(cmd);
+                    k += 1;
+                }
+                timed
+            })
         });
     }
     g.finish();
