@@ -96,6 +96,8 @@ impl Published {
     }
 }
 
+// The frame travels by value: boxing it would allocate once per cycle in the loop.
+#[allow(clippy::large_enum_variant)]
 enum Wake {
     Frame(SensorFrame),
     PlantFinished,

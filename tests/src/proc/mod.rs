@@ -84,7 +84,7 @@ pub fn poll_rt<T>(
             return Some(v);
         }
         spins = spins.wrapping_add(1);
-        if spins % 16 != 0 {
+        if !spins.is_multiple_of(16) {
             std::hint::spin_loop();
             continue;
         }
