@@ -8,7 +8,8 @@ topics are matched, so frame 0 is seen):
   node ("/ground") floods the bus topics with forged frames and commands;
 * `iox2_monitor`: the same mission over iceoryx2 with `[ros2] monitor = true`;
 * `realtime`: 10 s of `launch_configs/realtime_iox2.toml` with the monitor on (timing budgets
-  loosened: this VM cannot meet them, docs/timing.md), at the default rates.
+  loosened: this VM cannot meet them, docs/timing.md), at the default rates (the monitoring
+  wait there delays frame 0, so no frame is lost to it).
 
 The same suite runs against the two lockstep flights (the fixture is parametrized): the
 nodes `/zulu/fsw` and `/zulu/plant` (each exactly once) and every topic with its type are in
@@ -65,6 +66,9 @@ LOOSE_TIMING = ["timing.compute_budget_us=1000000", "timing.jitter_budget_us=100
                 # the peer watchdog too: this VM stalls a 100 Hz loop by tens of ms at times
                 "run.peer_timeout_frames=100", "fsw.max_bad_cycles=1000"]
 REALTIME_S = 10
+# Real time: the launcher delays frame 0 by the whole wait (the epoch is set before the
+# processes start), so keep it short; matching a new rclpy reader takes ~1 s.
+REALTIME_MONITOR_WAIT_S = 3.0
 FORGED_STAMP_S = -1000  # no real stamp is negative: marks the intruder's messages
 FLIGHT_TIMEOUT_S = 600.0
 RATE_TOLERANCE = 0.10
@@ -100,7 +104,8 @@ class Watched:
     """One flight flown while an rclpy node records every message (with its DDS receive
     time) and samples the graph; optionally with an intruder on the bus topics."""
 
-    def __init__(self, zulu, config, sets, out: Path, domain: int, topics: dict, intruder: bool):
+    def __init__(self, zulu, config, sets, out: Path, domain: int, topics: dict, intruder: bool,
+                 monitor_wait_s: float = 15.0):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -111,6 +116,7 @@ class Watched:
         self.got = {t: [] for t in topics}  # topic -> [(msg, received_ns)]
         self.nodes_seen = []                # every sample of the node list
         self.topics_seen = {}
+        self.publishers_seen = {}  # topic -> nodes seen publishing it (for failure reports)
         self.forged = 0
         context = Context()
         rclpy.init(context=context, domain_id=domain)
@@ -150,6 +156,10 @@ class Watched:
                     self.nodes_seen.append(node.get_node_names_and_namespaces())
                     for name, types in node.get_topic_names_and_types():
                         self.topics_seen.setdefault(name, set()).update(types)
+                    for t in topics:
+                        self.publishers_seen.setdefault(t, set()).update(
+                            f"{i.node_namespace}/{i.node_name}"
+                            for i in node.get_publishers_info_by_topic(t))
                 if idle:
                     time.sleep(0.002)
 
@@ -159,7 +169,7 @@ class Watched:
             t0 = time.monotonic()
             self.flight = subprocess.run(
                 [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),
-                 "--set", f"ros2.domain_id={domain}", "--set", "ros2.monitor_wait_s=15",
+                 "--set", f"ros2.domain_id={domain}", "--set", f"ros2.monitor_wait_s={monitor_wait_s}",
                  *[a for s in sets for a in ("--set", s)]],
                 cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                 timeout=FLIGHT_TIMEOUT_S)
@@ -174,6 +184,9 @@ class Watched:
             node.destroy_node()
             rclpy.shutdown(context=context)
         assert self.flight.returncode == 0, f"{config} failed:\n{self.flight.stdout[-3000:]}"
+        for line in self.flight.stdout.splitlines():
+            if "ROS 2 side" in line or "warning" in line:
+                print(line)
         print(f"{config}: flight {self.wall_s:.1f} s wall, received "
               f"{ {t: len(v) for t, v in self.got.items()} }")
         self.config = tomllib.loads((out / "config.toml").read_text())
@@ -255,11 +268,34 @@ def flight(kind: str, zulu, tmp_path_factory) -> Watched:
             w = Watched(zulu, "nominal_iox2.toml", ["ros2.monitor=true", *LOCKSTEP_RATES], out,
                         domain_for(11), MONITOR_TOPICS, intruder=False)
         else:
-            w = Watched(zulu, "realtime_iox2.toml",
-                        ["ros2.monitor=true", f"run.duration_s={REALTIME_S}", *LOOSE_TIMING],
-                        out, domain_for(15), MONITOR_TOPICS, intruder=False)
+            w = realtime_watched(zulu, tmp_path_factory)
         _flights[kind] = w
     return _flights[kind]
+
+
+def realtime_watched(zulu, tmp_path_factory) -> Watched:
+    """The real-time flight, flown a second time (and said so) if this shared 2-core VM spoiled
+    the first: the flight failed its loosened budgets, or rclpy never discovered one of the
+    writers (seen under load: a writer announcement RustDDS -> Fast DDS not repaired within
+    the flight). A real fault fails both."""
+    failures = []
+    for attempt in range(2):
+        out = tmp_path_factory.mktemp(f"realtime{attempt}")
+        try:
+            w = Watched(zulu, "realtime_iox2.toml",
+                        ["ros2.monitor=true", f"run.duration_s={REALTIME_S}", *LOOSE_TIMING],
+                        out, domain_for(15 + 4 * attempt), MONITOR_TOPICS, intruder=False,
+                        monitor_wait_s=REALTIME_MONITOR_WAIT_S)
+        except AssertionError as e:
+            failures.append(str(e).splitlines()[-1][:300])
+            continue
+        undiscovered = [t for t in MONITOR_TOPICS if not w.publishers_seen.get(t)]
+        if not undiscovered:
+            if failures:
+                print(f"real-time flight flown again after: {failures}")
+            return w
+        failures.append(f"writers never discovered by rclpy: {undiscovered}")
+    pytest.fail(f"the real-time flight failed twice: {failures}")
 
 
 @pytest.fixture(scope="module", params=["ros2_bus", "iox2_monitor"])
@@ -456,12 +492,13 @@ def test_realtime_flight_delivers_every_topic_at_its_default_rate(realtime_fligh
         rx = sorted(r for _, r in streams.get(name, []))
         got = (len(rx) - 1) / ((rx[-1] - rx[0]) * 1e-9) if len(rx) > 2 else 0.0
         report[name] = (want, round(got, 2), len(rx))
-        # Rate over what arrived; and most of the flight arrived (matching a new rclpy reader
-        # takes ~1 s: the first frames go before it, volatile QoS).
-        if abs(got - want) > RATE_TOLERANCE * want or len(rx) < 0.7 * want * REALTIME_S:
+        # The rate over what arrived, and the whole flight arrived (the processes waited for
+        # the subscribers before frame 0).
+        if abs(got - want) > RATE_TOLERANCE * want or len(rx) < 0.9 * want * REALTIME_S:
             bad[name] = report[name]
     print(f"wall-clock receive rates (want, got, n): {report}")
-    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}"
+    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}; publishers seen: " \
+        f"{ {t: realtime_flight.publishers_seen.get(t.split(' ')[0]) for t in bad} }"
 
 
 # --- the intruder ------------------------------------------------------------------------

@@ -142,7 +142,9 @@ pub fn fly<F: FswSection, P: Section>(
         RunPrefix::new(&cfg.run.prefix).map_err(FlyError::Config)?
     };
     install_stop_handler();
-    let epoch_ns = monotonic_ns() + 500_000_000;
+    // Real time: frame 0 after the processes' start-up, and after the ROS 2 monitoring wait.
+    let epoch_ns =
+        monotonic_ns() + 500_000_000 + crate::proc::monitor_start_delay_ns(&cfg.run, &cfg.ros2);
     let spawn = |bin: &Path| {
         Command::new(bin)
             .arg("--config")

@@ -24,7 +24,8 @@ pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
 pub use realtime::{leave_realtime, make_realtime, pin_current_thread, RtStatus};
 pub use ros2_side::{
-    ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side, SideStats, SIDE_IDLE_SLEEP,
+    monitor_start_delay_ns, ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side,
+    SideStats, SIDE_IDLE_SLEEP,
 };
 pub use signals::{install_stop_handler, stop_requested};
 pub use tap::Tap;

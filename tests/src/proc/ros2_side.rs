@@ -19,7 +19,7 @@ use zulu_msgs::{FswTelemetry, Health, PlantTruth};
 
 use super::monitor_tap::{MonitorTap, Outbound};
 use super::{say, Role};
-use crate::config::{Mode, ZuluConfig};
+use crate::config::{self, RunConfig, Transport, ZuluConfig};
 
 /// The side thread sleeps this long when it found nothing to do (no sample queued, nothing
 /// arrived): it bounds an inbound command's extra latency and the queue's fill time.
@@ -35,6 +35,18 @@ pub fn ros2_node_config(cfg: &ZuluConfig, role: Role) -> Ros2Config {
         rc.with_domain_id(cfg.ros2.domain_id as u16)
     } else {
         rc
+    }
+}
+
+/// How much later than usual the launcher starts frame 0 of a real-time run: the time each
+/// process's ROS 2 side may spend waiting for its monitoring topics' subscribers
+/// (`[ros2] monitor_wait_s`), when the processes have a ROS 2 side.
+pub fn monitor_start_delay_ns(run: &RunConfig, ros2: &config::Ros2Config) -> u64 {
+    let has_side = run.transport == Transport::Ros2 || ros2.monitor;
+    if has_side {
+        (ros2.monitor_wait_s * 1e9) as u64
+    } else {
+        0
     }
 }
 
@@ -282,10 +294,9 @@ impl Ros2Side {
     /// The ROS 2 side of `role`'s process: on the bus node `bus_node` when the bus is ROS 2
     /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on,
     /// on a node `/zulu/<role>` of its own; else inert. Creates every monitoring publisher
-    /// (before the flight, so subscribers can match them first). Then, in lockstep, if
-    /// `[ros2] monitor_wait_s` > 0, waits up to that long for each of them to have a
-    /// subscriber (a recorder started before the run sees it from frame 0; lockstep flights
-    /// take seconds).
+    /// (before the flight, so subscribers can match them first). Then, if `[ros2]
+    /// monitor_wait_s` > 0, waits up to that long for each of them to have a subscriber (a
+    /// recorder started before the run sees it from frame 0; lockstep flights take seconds).
     pub fn new(cfg: &ZuluConfig, role: Role, bus_node: Option<&Ros2Node>) -> Result<Self, String> {
         let who = role.node_name();
         let inert = Self {
@@ -303,9 +314,9 @@ impl Ros2Side {
         };
         let outlets = Outlets::open(&mut node, role, bus_node.is_some())
             .map_err(|e| format!("{who}: ROS 2 side: {e}"))?;
-        // Lockstep only: in real time the frame clock starts at the launcher's epoch whatever
-        // the processes do, so waiting would only cost frames.
-        if cfg.run.mode == Mode::Lockstep && cfg.ros2.monitor_wait_s > 0.0 {
+        // In real time the launcher puts frame 0 this much later (`monitor_start_delay_ns`),
+        // so the wait costs no frames.
+        if cfg.ros2.monitor_wait_s > 0.0 {
             let deadline = Instant::now() + Duration::from_secs_f64(cfg.ros2.monitor_wait_s);
             while !outlets.all_matched() && Instant::now() < deadline {
                 std::thread::sleep(Duration::from_millis(10));
