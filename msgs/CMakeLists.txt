@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/FswTelemetry.msg"
   "msg/PlantTruth.msg"
   "msg/Health.msg"
+  "msg/GroundCommand.msg"
   DEPENDENCIES builtin_interfaces
 )
 

@@ -68,6 +68,9 @@ pub struct FswConfig {
     pub lateral_trim_rate_per_s: f64,
     /// Largest roll or yaw demand the lateral trim adds (rad/s^2).
     pub lateral_trim_limit_rad_s2: f64,
+    /// Largest |FSW time - stamp| of a ground command it accepts (s); older (or further
+    /// ahead) commands are rejected as stale.
+    pub ground_command_max_age_s: f64,
     pub limits: SensorLimits,
 }
 
@@ -88,6 +91,7 @@ impl Default for FswConfig {
             gamma_integral_limit_deg_s: 150.0,
             lateral_trim_rate_per_s: 0.1,
             lateral_trim_limit_rad_s2: 0.5,
+            ground_command_max_age_s: 5.0,
             limits: SensorLimits::default(),
         }
     }
@@ -225,6 +229,12 @@ impl FswConfig {
             self.lateral_trim_limit_rad_s2,
             5.0,
             "(0.0, 5.0]",
+        )?;
+        positive(
+            "ground_command_max_age_s",
+            self.ground_command_max_age_s,
+            600.0,
+            "(0.0, 600.0]",
         )?;
         let l = &self.limits;
         positive(

@@ -2,12 +2,13 @@
 //! actuator command out. No I/O and no allocation inside the cycle; every state it needs is
 //! a fixed-size field of the struct.
 
-use zulu_msgs::{ActuatorCommand, FlightPhase, FswTelemetry, SensorFrame, Time};
+use zulu_msgs::{ActuatorCommand, FlightPhase, FswTelemetry, GroundCommand, SensorFrame, Time};
 
 use crate::angle_estimator::{AngleEstimate, AngleEstimator, AngleEstimatorInputs};
 use crate::frame_validation::{check_frame, Anchor, Rejection, TimingRules};
+use crate::ground_command::{check_ground_command, GroundAction, GroundContext, GroundRejection};
 use crate::guidance_profile::THRUST3_COL;
-use crate::kinematics::{alpha_beta_of, ned_to_body};
+use crate::kinematics::{alpha_beta_of, ned_to_body, wrap_pi};
 use crate::lateral_fcs::{
     heading_command, lateral_demands, lateral_errors, lateral_guidance, LateralGuidanceGains,
     LateralTrim,
@@ -29,6 +30,15 @@ pub struct PhaseTransition {
     pub seq: u64,
     pub from: FlightPhase,
     pub to: FlightPhase,
+}
+
+/// A ground-commanded heading maneuver: from the flight-direction command at `t0_s` to the
+/// reference direction plus `change_rad`, at the configured rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HeadingRetarget {
+    t0_s: f64,
+    from_rad: f64,
+    change_rad: f64,
 }
 
 /// Fixed quantities derived once from the parameters and the configuration.
@@ -70,6 +80,12 @@ pub struct FlightSoftware {
     transition_count: u64,
     telemetry: FswTelemetry,
     estimate: AngleEstimate,
+    /// `seq` of the last accepted ground command.
+    ground_last_seq: Option<u64>,
+    /// Safe mode held by a ground command: the recovery rule cannot lift it.
+    ground_safe_hold: bool,
+    /// The ground's heading maneuver, replacing the planned one once commanded.
+    heading_retarget: Option<HeadingRetarget>,
 }
 
 impl FlightSoftware {
@@ -183,6 +199,9 @@ impl FlightSoftware {
             transition_count: 0,
             telemetry: FswTelemetry::default(),
             estimate: AngleEstimate::default(),
+            ground_last_seq: None,
+            ground_safe_hold: false,
+            heading_retarget: None,
             derived,
             params,
             config,
@@ -226,6 +245,7 @@ impl FlightSoftware {
                 self.telemetry.stamp = frame.stamp;
                 if self.safe
                     && !self.config.safe_mode_latching
+                    && !self.ground_safe_hold
                     && self.good_streak >= self.config.recovery_good_cycles
                 {
                     self.safe = false;
@@ -237,6 +257,64 @@ impl FlightSoftware {
             Err(why) => self.reject(why),
         };
         self.finish(cmd, frame.seq, frame.stamp)
+    }
+
+    /// One ground command, at a frame boundary (before the next [`Self::step`]): checked
+    /// against the last accepted ground `seq` and the FSW's time (the last accepted frame's
+    /// stamp), counted in the telemetry as accepted or by its rejection, and applied if
+    /// accepted. Its effect shows in the command of the next step:
+    /// * `EnterSafeMode`: safe mode now (gimbals to the mount, RCS off, phase `Safe`), held
+    ///   until the ground releases it;
+    /// * `ReleaseSafeMode`: the hold is lifted; control resumes when the recovery rule allows
+    ///   (at once after `recovery_good_cycles` good frames, never if `safe_mode_latching`);
+    /// * `HeadingChange`: the flight-direction command moves from its present value to the
+    ///   reference direction plus the change, at `heading_change_rate_deg_s`, from now on; the
+    ///   planned maneuver no longer applies.
+    ///
+    /// Never panics, never allocates, no I/O.
+    pub fn apply_ground_command(
+        &mut self,
+        cmd: &GroundCommand,
+    ) -> Result<GroundAction, GroundRejection> {
+        let ctx = GroundContext {
+            last_seq: self.ground_last_seq,
+            now: self.anchor.map(|_| self.telemetry.stamp),
+            max_age_s: self.config.ground_command_max_age_s,
+        };
+        let t = &mut self.telemetry;
+        let action = match check_ground_command(cmd, &ctx) {
+            Ok(a) => a,
+            Err(why) => {
+                match why {
+                    GroundRejection::NonFinite => t.ground_rejected_non_finite += 1,
+                    GroundRejection::UnknownCode => t.ground_rejected_unknown_code += 1,
+                    GroundRejection::OutOfRange => t.ground_rejected_out_of_range += 1,
+                    GroundRejection::Duplicate => t.ground_rejected_duplicate += 1,
+                    GroundRejection::OutOfOrder => t.ground_rejected_out_of_order += 1,
+                    GroundRejection::Stale => t.ground_rejected_stale += 1,
+                }
+                return Err(why);
+            }
+        };
+        t.ground_accepted += 1;
+        t.ground_last_seq = cmd.seq;
+        self.ground_last_seq = Some(cmd.seq);
+        match action {
+            GroundAction::EnterSafeMode => {
+                self.safe = true;
+                self.ground_safe_hold = true;
+            }
+            GroundAction::ReleaseSafeMode => self.ground_safe_hold = false,
+            GroundAction::HeadingChange { change_rad } => {
+                self.heading_retarget = Some(HeadingRetarget {
+                    t0_s: t.stamp.as_secs_f64(),
+                    from_rad: t.heading_cmd_rad,
+                    change_rad,
+                });
+            }
+        }
+        self.telemetry.ground_safe_hold = self.ground_safe_hold;
+        Ok(action)
     }
 
     /// A cycle whose sensor frame did not arrive (for the real-time loop: no new frame by the
@@ -453,13 +531,23 @@ impl FlightSoftware {
 
         // Lateral guidance: flight-direction command and the roll/yaw attitude commands.
         let heading_ref = self.heading_ref_rad.unwrap_or(0.0);
-        let heading_cmd = heading_command(
-            heading_ref,
-            self.derived.heading_change_rad,
-            self.config.heading_change_time_s,
-            self.derived.heading_change_rate_rad_s,
-            t,
-        );
+        let heading_cmd = match self.heading_retarget {
+            // The ground's maneuver: a ramp from where the command was to the new direction.
+            Some(r) => heading_command(
+                r.from_rad,
+                wrap_pi(heading_ref + r.change_rad - r.from_rad),
+                r.t0_s,
+                self.derived.heading_change_rate_rad_s,
+                t,
+            ),
+            None => heading_command(
+                heading_ref,
+                self.derived.heading_change_rad,
+                self.config.heading_change_time_s,
+                self.derived.heading_change_rate_rad_s,
+                t,
+            ),
+        };
         let (phi_cmd, psi_cmd) =
             lateral_guidance(&self.derived.lateral, heading_cmd, f.nav_heading_rad);
 

@@ -24,6 +24,7 @@ mod estimator_table;
 mod flight_software;
 pub mod frame_validation;
 mod gain_table;
+pub mod ground_command;
 mod guidance_profile;
 pub mod kinematics;
 pub mod lateral_fcs;

@@ -61,6 +61,18 @@ fn step_never_allocates() {
     for _ in 0..10 {
         sink += fsw.step_without_frame().gimbal_pitch_cmd_rad[0];
     }
+    // Ground commands at a frame boundary: accepted ones (safe mode, release, heading) and
+    // rejected ones (unknown code, duplicate).
+    let now = fsw.telemetry().stamp;
+    for (seq, code) in [(1u64, 1u8), (2, 2), (3, 3), (3, 3), (4, 77)] {
+        let g = zulu_msgs::GroundCommand {
+            seq,
+            stamp: now,
+            code,
+            heading_change_rad: 0.01,
+        };
+        sink += fsw.apply_ground_command(&g).is_ok() as u8 as f64;
+    }
     COUNTING.store(false, Ordering::SeqCst);
     assert!(sink.is_finite());
     assert!(
@@ -68,5 +80,6 @@ fn step_never_allocates() {
         "{:?}",
         fsw2.telemetry()
     );
+    assert_eq!(fsw.telemetry().ground_accepted, 3);
     assert_eq!(ALLOCS.load(Ordering::SeqCst), 0, "the FSW cycle allocated");
 }

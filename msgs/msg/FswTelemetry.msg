@@ -68,3 +68,21 @@ uint64 deadline_misses
 uint64 missed_releases
 # Publishes of the FSW's own messages that the transport refused (counted, not fatal).
 uint64 publish_failures
+# Ground commands accepted (each applied at the frame boundary after it arrived).
+uint64 ground_accepted
+# seq of the last accepted ground command (0 before the first).
+uint64 ground_last_seq
+# Ground commands rejected for a NaN/Inf value.
+uint64 ground_rejected_non_finite
+# Ground commands rejected for a code that is none of the known ones.
+uint64 ground_rejected_unknown_code
+# Ground commands rejected for a value or stamp outside its allowed range.
+uint64 ground_rejected_out_of_range
+# Ground commands rejected because seq repeated the last accepted one.
+uint64 ground_rejected_duplicate
+# Ground commands rejected because seq was below the last accepted one.
+uint64 ground_rejected_out_of_order
+# Ground commands rejected because their stamp was too far from the FSW's time.
+uint64 ground_rejected_stale
+# True while a ground command holds safe mode (until the ground releases it).
+bool ground_safe_hold

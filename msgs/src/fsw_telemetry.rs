@@ -72,4 +72,22 @@ pub struct FswTelemetry {
     pub missed_releases: u64,
     /// Publishes of the FSW's own messages that the transport refused (counted, not fatal).
     pub publish_failures: u64,
+    /// Ground commands accepted (each applied at the frame boundary after it arrived).
+    pub ground_accepted: u64,
+    /// `seq` of the last accepted ground command (0 before the first).
+    pub ground_last_seq: u64,
+    /// Ground commands rejected for a NaN/Inf value.
+    pub ground_rejected_non_finite: u64,
+    /// Ground commands rejected for a code that is none of the known ones.
+    pub ground_rejected_unknown_code: u64,
+    /// Ground commands rejected for a value or stamp outside its allowed range.
+    pub ground_rejected_out_of_range: u64,
+    /// Ground commands rejected because `seq` repeated the last accepted one.
+    pub ground_rejected_duplicate: u64,
+    /// Ground commands rejected because `seq` was below the last accepted one.
+    pub ground_rejected_out_of_order: u64,
+    /// Ground commands rejected because their stamp was too far from the FSW's time.
+    pub ground_rejected_stale: u64,
+    /// True while a ground command holds safe mode (until the ground releases it).
+    pub ground_safe_hold: bool,
 }

@@ -14,6 +14,7 @@
 
 mod actuator_command;
 mod fsw_telemetry;
+mod ground_command;
 mod health;
 mod phase;
 mod plant_truth;
@@ -22,6 +23,7 @@ mod time;
 
 pub use actuator_command::ActuatorCommand;
 pub use fsw_telemetry::FswTelemetry;
+pub use ground_command::{GroundCommand, GroundCommandCode};
 pub use health::{Health, NodeId, NodeState};
 pub use phase::FlightPhase;
 pub use plant_truth::PlantTruth;

@@ -8,7 +8,9 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use serde::ser::{self, Serialize};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame, Time};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+};
 
 // ---------------------------------------------------------------------------------------------
 // Rust side: a shape recorder.
@@ -378,6 +380,7 @@ fn all_messages() -> Vec<(&'static str, Vec<(String, Shape)>)> {
         ("FswTelemetry", rust_fields::<FswTelemetry>()),
         ("PlantTruth", rust_fields::<PlantTruth>()),
         ("Health", rust_fields::<Health>()),
+        ("GroundCommand", rust_fields::<GroundCommand>()),
     ]
 }
 
@@ -496,6 +499,34 @@ fn health_constants_match_the_rust_enums() {
             "Health.msg lacks '{line}'"
         );
     }
+}
+
+/// GroundCommand's constants name exactly the `GroundCommandCode` wire values.
+#[test]
+fn ground_command_constants_match_the_rust_enum() {
+    use zulu_msgs::GroundCommandCode;
+    let text = read_msg("GroundCommand");
+    for code in GroundCommandCode::ALL {
+        let line = format!("uint8 CODE_{}={}", code.name(), code as u8);
+        assert!(
+            text.lines().any(|l| l.trim() == line),
+            "GroundCommand.msg lacks '{line}'"
+        );
+    }
+    let constants = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("uint8 CODE_"))
+        .count();
+    assert_eq!(
+        constants,
+        GroundCommandCode::ALL.len(),
+        "GroundCommand.msg: stray CODE_ constants"
+    );
+    assert_eq!(
+        GroundCommandCode::from_u8(0),
+        None,
+        "0 must command nothing"
+    );
 }
 
 // Negative tests: the comparison must catch every kind of drift.

@@ -92,6 +92,6 @@ if [[ ! -f "$venv/.zulu_msgs-$msgs_hash" ]]; then
   log "zulu_msgs built in $((SECONDS - t0)) s"
 fi
 
-(cd / && "$venv/bin/python" -c 'from zulu_msgs.msg import SensorFrame, ActuatorCommand, FswTelemetry, PlantTruth, Health; import rclpy, sensor_msgs.msg, geometry_msgs.msg, diagnostic_msgs.msg, rosgraph_msgs.msg') \
+(cd / && "$venv/bin/python" -c 'from zulu_msgs.msg import SensorFrame, ActuatorCommand, FswTelemetry, PlantTruth, Health, GroundCommand; import rclpy, sensor_msgs.msg, geometry_msgs.msg, diagnostic_msgs.msg, rosgraph_msgs.msg') \
   || { log "the venv $venv cannot import zulu_msgs / rclpy"; exit 1; }
 echo "$venv"

@@ -282,10 +282,12 @@ pub fn fly<F: FswSection, P: Section>(
         }
     };
     let safe_entries = fsw_stats["safe_mode_entries"].as_u64().unwrap_or(0);
-    if safe_entries > 0 || facts.safe_mode_cycles > 0 {
+    // A safe mode the ground commanded (and held) is an order carried out, not a fault.
+    let unordered_safe_cycles = facts.safe_mode_cycles - facts.ground_safe_mode_cycles;
+    if safe_entries > 0 || unordered_safe_cycles > 0 {
         problems.push(format!(
-            "the FSW was in safe mode ({} peer-loss entries, {} cycles in safe mode)",
-            safe_entries, facts.safe_mode_cycles
+            "the FSW was in safe mode ({} peer-loss entries, {} cycles in safe mode not commanded by the ground)",
+            safe_entries, unordered_safe_cycles
         ));
     }
     let mut extra = serde_json::json!({

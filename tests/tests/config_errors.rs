@@ -135,8 +135,12 @@ fn out_of_range_values_say_what_is_allowed() {
         &["run.prefix", "[A-Za-z0-9_-]"],
     );
     has(
-        &refuse("[ros2]\nground_commands = true\n", &[]),
-        &["ros2.ground_commands", "allowed: false"],
+        &refuse("[ros2]\nground_commands = 1\n", &[]),
+        &["ros2.ground_commands", "bool"],
+    );
+    has(
+        &refuse("[fsw]\nground_command_max_age_s = 0\n", &[]),
+        &["[fsw]", "ground_command_max_age_s", "(0.0, 600.0]"],
     );
     // The libraries' own ranges, under their table.
     has(
@@ -315,4 +319,29 @@ fn ros2_rates_are_range_checked() {
         ),
         (100.0, 0.1, 100.0)
     );
+}
+
+/// Ground commands are off unless a config or `--set` turns them on (and then accepted: the
+/// ground-command topic exists).
+#[test]
+fn ground_commands_are_off_by_default_and_can_be_enabled() {
+    let parse = |text: &str, sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        ZuluConfig::parse(text, Path::new("g.toml"), &sets).unwrap_or_else(|e| panic!("{e}"))
+    };
+    assert!(!parse("", &[]).ros2.ground_commands);
+    assert!(
+        parse("[ros2]\nground_commands = true\n", &[])
+            .ros2
+            .ground_commands
+    );
+    let set = parse(
+        "",
+        &[
+            "ros2.ground_commands=true",
+            "fsw.ground_command_max_age_s=30",
+        ],
+    );
+    assert!(set.ros2.ground_commands);
+    assert_eq!(set.fsw.ground_command_max_age_s, 30.0);
 }

@@ -14,11 +14,16 @@
 //! and the loop has no deadline. A plant silent for `peer_timeout_frames` frame lengths puts
 //! the FSW in safe mode, said on stderr and in its `Health`.
 
+mod ground;
 mod run;
 
+pub use ground::{
+    GroundInbox, GroundVerdict, WithGroundCommands, GROUND_COMMANDS_PER_FRAME,
+    GROUND_QUEUE_CAPACITY,
+};
 pub use run::{run_fsw, run_fsw_tapped, FswStats};
 
-use zulu_msgs::{ActuatorCommand, FswTelemetry, SensorFrame};
+use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 
 /// What the process needs of the flight software.
 pub trait FlightComputer {
@@ -31,4 +36,10 @@ pub trait FlightComputer {
     /// A real-time cycle whose sensor frame did not come by the release time (the flight
     /// software counts it and holds its command). Stand-ins may ignore it.
     fn step_without_frame(&mut self) {}
+    /// A ground command, at a frame boundary (before the next `step`; see
+    /// [`WithGroundCommands`]). The flight software validates, counts and applies it.
+    /// Returns its verdict; stand-ins that take no ground commands ignore it (`None`).
+    fn ground_command(&mut self, _cmd: &GroundCommand) -> Option<GroundVerdict> {
+        None
+    }
 }

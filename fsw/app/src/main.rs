@@ -7,10 +7,12 @@ use zulu::config::{Transport, ZuluConfig};
 use zulu::proc::{install_stop_handler, ros2_node_config, LoopConfig, ProcArgs, Role, Ros2Side};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
-use zulu_bus::BusNode;
+use zulu_bus::{BusNode, Topic};
 use zulu_fsw::{FlightSoftware, FswParams};
-use zulu_fsw_app::{run_fsw_tapped, FlightComputer};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, SensorFrame};
+use zulu_fsw_app::{
+    run_fsw_tapped, FlightComputer, GroundVerdict, WithGroundCommands, GROUND_QUEUE_CAPACITY,
+};
+use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 
 /// The flight-software library as the process's flight computer.
 struct Fsw(FlightSoftware);
@@ -37,39 +39,55 @@ impl FlightComputer for Fsw {
     fn step_without_frame(&mut self) {
         self.0.step_without_frame();
     }
+    /// Validated, counted (telemetry `ground_*`) and, if accepted, applied by the library.
+    fn ground_command(&mut self, cmd: &GroundCommand) -> Option<GroundVerdict> {
+        Some(self.0.apply_ground_command(cmd))
+    }
 }
 
 fn run(args: &ProcArgs) -> Result<(), String> {
     let cfg = ZuluConfig::load(&args.config, &[]).map_err(|e| e.to_string())?;
     let lc = LoopConfig::new(&cfg, Role::Fsw, args.epoch_ns);
     let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
-    let mut fc = Fsw(FlightSoftware::new(params, cfg.fsw.clone()).map_err(|e| e.to_string())?);
+    let fc = Fsw(FlightSoftware::new(params, cfg.fsw.clone()).map_err(|e| e.to_string())?);
     match cfg.run.transport {
         Transport::Iceoryx2 => {
             let prefix = RunPrefix::new(&args.prefix)?;
             let mut node = Iox2Node::open(&prefix, "fsw").map_err(|e| e.to_string())?;
             let side = Ros2Side::new(&cfg, Role::Fsw, None)?;
-            fly(&mut node, side, &mut fc, &lc, args)
+            fly(&mut node, side, &cfg, fc, &lc, args)
         }
         Transport::Ros2 => {
             let mut node =
                 Ros2Node::open(ros2_node_config(&cfg, Role::Fsw)).map_err(|e| e.to_string())?;
             let side = Ros2Side::new(&cfg, Role::Fsw, Some(&node))?;
-            fly(&mut node, side, &mut fc, &lc, args)
+            fly(&mut node, side, &cfg, fc, &lc, args)
         }
     }
 }
 
-/// Flies on `node` with the process's ROS 2 side running beside the loop.
+/// Flies on `node` with the process's ROS 2 side running beside the loop. With `[ros2]
+/// ground_commands = true` the side also subscribes `/zulu/ground_command` (any node's
+/// samples: the ground station is foreign by design) into an inbox the flight computer drains
+/// at its frame boundaries; otherwise there is no such subscriber at all.
 fn fly<N: BusNode>(
     node: &mut N,
     mut side: Ros2Side,
-    fc: &mut Fsw,
+    cfg: &ZuluConfig,
+    fc: Fsw,
     lc: &LoopConfig,
     args: &ProcArgs,
 ) -> Result<(), String> {
+    let inbox = if cfg.ros2.ground_commands {
+        side.subscribe::<GroundCommand>(Topic::GroundCommand.name(), GROUND_QUEUE_CAPACITY)?
+    } else {
+        None
+    };
+    let mut fc = WithGroundCommands::new(fc, inbox)
+        .map_err(|e| format!("ground-command log thread: {e}"))?;
     side.start()?;
-    let flown = run_fsw_tapped(node, fc, lc, &args.out, side.tap());
+    let flown = run_fsw_tapped(node, &mut fc, lc, &args.out, side.tap());
+    fc.finish();
     side.stop();
     flown.map(|_| ())
 }

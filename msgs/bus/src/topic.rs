@@ -14,16 +14,31 @@ pub enum Topic {
     FswHealth,
     /// Heartbeat of the plant.
     PlantHealth,
+    /// Ground station to FSW, on ROS 2 only and only when the config enables ground commands.
+    /// Unlike every other topic its publisher is a foreign node (the ground station).
+    GroundCommand,
 }
 
 impl Topic {
-    pub const ALL: [Topic; 6] = [
+    /// The topics between the two processes (the bus traffic both record, `flight.mcap`).
+    pub const BUS: [Topic; 6] = [
         Topic::SensorFrame,
         Topic::ActuatorCommand,
         Topic::FswTelemetry,
         Topic::PlantTruth,
         Topic::FswHealth,
         Topic::PlantHealth,
+    ];
+
+    /// Every topic: the bus ones and the ground station's.
+    pub const ALL: [Topic; 7] = [
+        Topic::SensorFrame,
+        Topic::ActuatorCommand,
+        Topic::FswTelemetry,
+        Topic::PlantTruth,
+        Topic::FswHealth,
+        Topic::PlantHealth,
+        Topic::GroundCommand,
     ];
 
     /// The topic's name under the namespace.
@@ -35,6 +50,7 @@ impl Topic {
             Topic::PlantTruth => "plant_truth",
             Topic::FswHealth => "fsw/health",
             Topic::PlantHealth => "plant/health",
+            Topic::GroundCommand => "ground_command",
         }
     }
 }

@@ -220,7 +220,8 @@ pub struct Ros2Config {
     pub domain_id: i32,
     /// Publish the iceoryx2 bus's telemetry, truth and health on ROS 2 (read-only monitor).
     pub monitor: bool,
-    /// Accept ground commands on ROS 2. Off: nothing arriving on ROS 2 reaches the FSW.
+    /// Accept ground commands on ROS 2 (`/zulu/ground_command`, docs/ros2.md). Off: the FSW
+    /// does not subscribe, and nothing arriving on ROS 2 reaches it.
     pub ground_commands: bool,
     /// `/zulu/fsw_telemetry` rate (Hz of sim time), decimated from the frames.
     pub telemetry_rate_hz: f64,
@@ -287,14 +288,6 @@ impl Ros2Config {
             60.0,
             "s (0: no wait)",
         )?;
-        // No ground-command topic exists in this build: refuse rather than silently ignore.
-        if self.ground_commands {
-            return Err(CheckError::new(
-                "ros2.ground_commands",
-                true,
-                "allowed: false (no ground-command topic exists; nothing but the plant's frames reaches the FSW)",
-            ));
-        }
         Ok(())
     }
 

@@ -116,6 +116,8 @@ pub struct FlightFacts {
     pub max_qalpha_psf_deg: f64,
     pub fsw_rejected_frames: u64,
     pub safe_mode_cycles: u64,
+    /// Of those, cycles in a safe mode the ground commanded and held (`[ros2] ground_commands`).
+    pub ground_safe_mode_cycles: u64,
     pub final_t_s: f64,
     pub final_alt_ft: f64,
     pub final_phase: String,
@@ -169,6 +171,7 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
         fsw.col("telemetry.beta_est_rad")?,
     );
     let ccut = fsw.col("command.cutoff")?;
+    let cground_hold = fsw.col("telemetry.ground_safe_hold")?;
     let rejected_cols = [
         "non_finite",
         "out_of_range",
@@ -189,6 +192,7 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
         max_qalpha_psf_deg: 0.0,
         fsw_rejected_frames: 0,
         safe_mode_cycles: 0,
+        ground_safe_mode_cycles: 0,
         final_t_s: 0.0,
         final_alt_ft: 0.0,
         final_phase: String::new(),
@@ -245,6 +249,7 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
         }
         facts.max_qalpha_psf_deg = facts.max_qalpha_psf_deg.max(trow[cqa]);
         facts.safe_mode_cycles += (frow[csafe] != 0.0) as u64;
+        facts.ground_safe_mode_cycles += (frow[csafe] != 0.0 && frow[cground_hold] != 0.0) as u64;
         if facts.insertion.is_none() && frow[ccut] != 0.0 {
             let p = [trow[pos[0]], trow[pos[1]], trow[pos[2]]];
             let v = [trow[vel[0]], trow[vel[1]], trow[vel[2]]];
@@ -294,6 +299,7 @@ pub fn summary_json(
         "rejected_frames": extra["plant_rejected_commands"].as_u64().unwrap_or(0) + facts.fsw_rejected_frames,
         "fsw_rejected_frames": facts.fsw_rejected_frames,
         "fsw_safe_mode_cycles": facts.safe_mode_cycles,
+        "fsw_ground_safe_mode_cycles": facts.ground_safe_mode_cycles,
         "flight_csv_rows": facts.rows,
         "record_truncated_at_seq": facts.truncated_at_seq,
         "final_t_s": facts.final_t_s,

@@ -17,7 +17,9 @@ use std::path::Path;
 
 use serde::Serialize;
 use zulu_bus::{BusMessage, Topic};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame, Time};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+};
 
 use super::unflatten::Unflattener;
 
@@ -32,6 +34,7 @@ pub fn msg_definition<T: BusMessage>() -> &'static str {
         "FswTelemetry" => include_str!("../../../msgs/msg/FswTelemetry.msg"),
         "PlantTruth" => include_str!("../../../msgs/msg/PlantTruth.msg"),
         "Health" => include_str!("../../../msgs/msg/Health.msg"),
+        "GroundCommand" => include_str!("../../../msgs/msg/GroundCommand.msg"),
         _ => "",
     }
 }
@@ -67,8 +70,10 @@ pub struct RecordSource {
     pub prefix: &'static str,
 }
 
-/// Every bus topic and the record that holds it (the processes record each message they
-/// send, `plant/app/src/run.rs`, `fsw/app/src/run.rs`). A run without one of these files has
+/// Every bus topic ([`Topic::BUS`]) and the record that holds it (the processes record each
+/// message they send, `plant/app/src/run.rs`, `fsw/app/src/run.rs`). Ground commands are not
+/// bus traffic and are not recorded here: the FSW's verdict on each is in its stderr log and
+/// its counters in `fsw_record.csv` (`telemetry.ground_*`). A run without one of these files has
 /// lost a channel: [`write_mcap`] fails rather than write a file that silently lacks it.
 pub const SOURCES: [RecordSource; 6] = [
     RecordSource {
@@ -169,6 +174,9 @@ fn source_messages(dir: &Path, src: &RecordSource) -> Result<Vec<Encoded>, Strin
         Topic::FswHealth | Topic::PlantHealth => {
             read_source::<Health>(&text, src.prefix, |m| (m.stamp, m.seq))
         }
+        Topic::GroundCommand => {
+            read_source::<GroundCommand>(&text, src.prefix, |m| (m.stamp, m.seq))
+        }
     }
     .map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -183,6 +191,7 @@ fn schema_of(topic: Topic) -> (&'static str, String) {
         Topic::FswTelemetry => s::<FswTelemetry>(),
         Topic::PlantTruth => s::<PlantTruth>(),
         Topic::FswHealth | Topic::PlantHealth => s::<Health>(),
+        Topic::GroundCommand => s::<GroundCommand>(),
     }
 }
 
@@ -267,8 +276,8 @@ mod tests {
 
     #[test]
     fn every_topic_has_a_channel_and_a_missing_record_fails() {
-        assert_eq!(SOURCES.len(), Topic::ALL.len());
-        for t in Topic::ALL {
+        assert_eq!(SOURCES.len(), Topic::BUS.len());
+        for t in Topic::BUS {
             assert_eq!(
                 SOURCES.iter().filter(|s| s.topic == t).count(),
                 1,
@@ -325,7 +334,7 @@ mod tests {
         }
         let report = write_mcap(&dir).unwrap();
         assert_eq!(report.messages.len(), 6, "{report:?}");
-        for t in Topic::ALL {
+        for t in Topic::BUS {
             let want = if matches!(t, Topic::FswHealth | Topic::PlantHealth) {
                 2
             } else {

@@ -228,12 +228,18 @@ impl<M> Inbox<M> {
 trait InboundPump: Send {
     /// Moves what DDS has into the inbox; returns how many samples it took.
     fn pump(&mut self) -> usize;
+    /// Remote publishers matched right now.
+    fn publishers(&self) -> usize;
     fn report(&self) -> InboundStats;
 }
 
 struct Pump<M: RosType> {
     subscriber: Ros2Subscriber<M>,
     tx: rtrb::Producer<M>,
+    /// Matched publishers last seen: each change is said on stderr (an operator, or a test,
+    /// sees a ground station connect; only from then on does what it sends arrive).
+    publishers: usize,
+    who: &'static str,
     received: u64,
     dropped: u64,
     errors: u64,
@@ -241,6 +247,15 @@ struct Pump<M: RosType> {
 
 impl<M: RosType> InboundPump for Pump<M> {
     fn pump(&mut self) -> usize {
+        let publishers = self.subscriber.matched_publishers();
+        if publishers != self.publishers {
+            self.publishers = publishers;
+            say(&format!(
+                "{}: {publishers} publisher(s) on {}",
+                self.who,
+                zulu_bus::ros2::topic_path(self.subscriber.topic())
+            ));
+        }
         let mut n = 0;
         loop {
             match self.subscriber.take() {
@@ -258,6 +273,10 @@ impl<M: RosType> InboundPump for Pump<M> {
                 }
             }
         }
+    }
+
+    fn publishers(&self) -> usize {
+        self.subscriber.matched_publishers()
     }
 
     fn report(&self) -> InboundStats {
@@ -285,6 +304,11 @@ struct Parts {
 /// no node, no thread, `tap()` and `subscribe()` give `None`.
 pub struct Ros2Side {
     role: Role,
+    /// Whether the loop feeds the monitoring publishers (false on an iceoryx2 bus with
+    /// `monitor = false`, where the side exists only for the FSW's ground commands).
+    monitoring: bool,
+    /// `[ros2] monitor_wait_s`: how long [`Self::start`] waits for subscribers.
+    wait: Option<Duration>,
     parts: Option<Parts>,
     tap: Option<MonitorTap>,
     thread: Option<JoinHandle<SideStats>>,
@@ -292,22 +316,26 @@ pub struct Ros2Side {
 
 impl Ros2Side {
     /// The ROS 2 side of `role`'s process: on the bus node `bus_node` when the bus is ROS 2
-    /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on,
-    /// on a node `/zulu/<role>` of its own; else inert. Creates every monitoring publisher
-    /// (before the flight, so subscribers can match them first). Then, if `[ros2]
-    /// monitor_wait_s` > 0, waits up to that long for each of them to have a subscriber (a
-    /// recorder started before the run sees it from frame 0; lockstep flights take seconds).
+    /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on
+    /// (or, for the FSW, `[ros2] ground_commands`), on a node `/zulu/<role>` of its own; else
+    /// inert. Without monitoring (ground commands only) `tap()` gives `None`: nothing is
+    /// published. Creates every monitoring publisher (before the flight, so subscribers can
+    /// match them first).
     pub fn new(cfg: &ZuluConfig, role: Role, bus_node: Option<&Ros2Node>) -> Result<Self, String> {
         let who = role.node_name();
+        let monitoring = bus_node.is_some() || cfg.ros2.monitor;
+        let ground = role == Role::Fsw && cfg.ros2.ground_commands;
         let inert = Self {
             role,
+            monitoring: false,
+            wait: None,
             parts: None,
             tap: None,
             thread: None,
         };
         let mut node = match bus_node {
             Some(n) => n.clone(),
-            None if cfg.ros2.monitor => {
+            None if monitoring || ground => {
                 Ros2Node::open(ros2_node_config(cfg, role)).map_err(|e| e.to_string())?
             }
             None => return Ok(inert),
@@ -316,22 +344,14 @@ impl Ros2Side {
             .map_err(|e| format!("{who}: ROS 2 side: {e}"))?;
         // In real time the launcher puts frame 0 this much later (`monitor_start_delay_ns`),
         // so the wait costs no frames.
-        if cfg.ros2.monitor_wait_s > 0.0 {
-            let deadline = Instant::now() + Duration::from_secs_f64(cfg.ros2.monitor_wait_s);
-            while !outlets.all_matched() && Instant::now() < deadline {
-                std::thread::sleep(Duration::from_millis(10));
-            }
-            if !outlets.all_matched() {
-                say(&format!(
-                    "{who}: warning: not every ROS 2 monitoring topic had a subscriber after {} s; flying anyway",
-                    cfg.ros2.monitor_wait_s
-                ));
-            }
-        }
+        let wait = (cfg.ros2.monitor_wait_s > 0.0)
+            .then(|| Duration::from_secs_f64(cfg.ros2.monitor_wait_s));
         let frame_ns = (cfg.frame_dt_s() * 1e9).round() as u64;
         let (tap, rx) = MonitorTap::new(&cfg.ros2, frame_ns);
         Ok(Self {
             role,
+            monitoring,
+            wait,
             parts: Some(Parts {
                 node,
                 outlets,
@@ -373,6 +393,8 @@ impl Ros2Side {
         parts.inbound.push(Box::new(Pump {
             subscriber,
             tx,
+            publishers: 0,
+            who: self.role.node_name(),
             received: 0,
             dropped: 0,
             errors: 0,
@@ -381,11 +403,34 @@ impl Ros2Side {
     }
 
     /// Starts the thread (non-real-time: spawned before the loop raises its own priority,
-    /// not pinned). A no-op for an inert side or a second call.
+    /// not pinned). A no-op for an inert side or a second call. Before, if
+    /// `[ros2] monitor_wait_s` > 0, waits up to that long for each monitoring publisher to
+    /// have a subscriber and each inbound subscription (the ground commands) a publisher: a
+    /// recorder started before the run sees it from frame 0, a ground station is heard from
+    /// frame 0 (lockstep flights take seconds; in real time the launcher puts frame 0 that
+    /// much later). A timeout is a warning: it flies anyway.
     pub fn start(&mut self) -> Result<(), String> {
         let Some(parts) = self.parts.take() else {
             return Ok(());
         };
+        if let Some(wait) = self.wait {
+            let monitoring = self.monitoring;
+            let ready = |p: &Parts| {
+                (!monitoring || p.outlets.all_matched())
+                    && p.inbound.iter().all(|i| i.publishers() > 0)
+            };
+            let deadline = Instant::now() + wait;
+            while !ready(&parts) && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            if !ready(&parts) {
+                say(&format!(
+                    "{}: warning: not every ROS 2 monitoring topic had a subscriber (nor every inbound topic a publisher) after {} s; flying anyway",
+                    self.role.node_name(),
+                    wait.as_secs_f64()
+                ));
+            }
+        }
         let thread = std::thread::Builder::new()
             .name(format!("zulu-ros2-side-{}", self.role.node_name()))
             .spawn(move || run_side(parts))
@@ -394,9 +439,9 @@ impl Ros2Side {
         Ok(())
     }
 
-    /// The loop's end of the monitoring queue (`None` when inert).
+    /// The loop's end of the monitoring queue (`None` when inert or not monitoring).
     pub fn tap(&mut self) -> Option<&mut MonitorTap> {
-        self.tap.as_mut()
+        self.tap.as_mut().filter(|_| self.monitoring)
     }
 
     /// Closes the queue, lets the thread publish what is left, joins it and says what it did

@@ -182,16 +182,20 @@ impl Ros2Node {
 }
 
 /// The node that owns (publishes) a bus topic: a bus subscriber takes samples only from it.
+/// `None` for the ground-command topic: its publisher is the ground station, a foreign node
+/// by design, so its subscriber takes any node's samples (and the FSW validates each).
 ///
 /// ```
 /// # use zulu_bus::{Topic, ros2::topic_source};
-/// assert_eq!(topic_source(Topic::SensorFrame), "plant");
-/// assert_eq!(topic_source(Topic::FswHealth), "fsw");
+/// assert_eq!(topic_source(Topic::SensorFrame), Some("plant"));
+/// assert_eq!(topic_source(Topic::FswHealth), Some("fsw"));
+/// assert_eq!(topic_source(Topic::GroundCommand), None);
 /// ```
-pub fn topic_source(topic: Topic) -> &'static str {
+pub fn topic_source(topic: Topic) -> Option<&'static str> {
     match topic {
-        Topic::SensorFrame | Topic::PlantTruth | Topic::PlantHealth => "plant",
-        Topic::ActuatorCommand | Topic::FswTelemetry | Topic::FswHealth => "fsw",
+        Topic::SensorFrame | Topic::PlantTruth | Topic::PlantHealth => Some("plant"),
+        Topic::ActuatorCommand | Topic::FswTelemetry | Topic::FswHealth => Some("fsw"),
+        Topic::GroundCommand => None,
     }
 }
 
@@ -207,7 +211,7 @@ impl BusNode for Ros2Node {
         self.create_subscriber(
             topic.name(),
             M::ROS_TYPE,
-            Some((NAMESPACE, topic_source(topic))),
+            topic_source(topic).map(|owner| (NAMESPACE, owner)),
         )
     }
 }

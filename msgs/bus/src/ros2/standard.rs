@@ -8,7 +8,9 @@
 //! real-time loop. Publish them with [`super::Ros2Node::ros_publisher`].
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame, Time};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+};
 
 use crate::BusMessage;
 
@@ -32,6 +34,7 @@ ros_type!(
     FswTelemetry => <FswTelemetry as BusMessage>::ROS_TYPE,
     PlantTruth => <PlantTruth as BusMessage>::ROS_TYPE,
     Health => <Health as BusMessage>::ROS_TYPE,
+    GroundCommand => <GroundCommand as BusMessage>::ROS_TYPE,
     Header => "std_msgs/msg/Header",
     Vector3 => "geometry_msgs/msg/Vector3",
     Quaternion => "geometry_msgs/msg/Quaternion",

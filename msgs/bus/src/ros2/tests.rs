@@ -5,7 +5,9 @@
 use std::time::{Duration, Instant};
 
 use serde::{de::DeserializeOwned, Serialize};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame, Time};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+};
 
 use super::standard::{
     Clock, DiagnosticArray, DiagnosticStatus, Header, Imu, KeyValue, Quaternion, Vector3,
@@ -77,7 +79,7 @@ fn open_pair(domain: u16) -> (Ros2Node, Ros2Node) {
 fn bus_round_trip<M: BusMessage + PartialEq>(domain: u16, topic: Topic) {
     // The topic's owner publishes (a bus subscriber takes samples only from it).
     let (plant, fsw) = open_pair(domain);
-    let (mut tx_node, mut rx_node) = if topic_source(topic) == "plant" {
+    let (mut tx_node, mut rx_node) = if topic_source(topic) == Some("plant") {
         (plant, fsw)
     } else {
         (fsw, plant)
@@ -392,4 +394,37 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
     assert_eq!(got, vec![0, 1, 2, 3, 4]);
     assert_eq!(rx.foreign(), 6, "the six forged frames are counted");
     assert_eq!(rx.publisher_count(), 1);
+}
+
+/// The ground-command topic is the one a foreign node publishes by design: the FSW's
+/// subscriber takes the ground station's commands intact and in order (the FSW validates them),
+/// counts none as foreign, and counts the ground station as its publisher.
+#[test]
+fn ground_commands_come_from_a_foreign_node() {
+    let domain = test_domain(11);
+    let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut ground = Ros2Node::open(Ros2Config::new("ground").with_domain_id(domain)).unwrap();
+    let mut rx = fsw
+        .subscriber::<GroundCommand>(Topic::GroundCommand)
+        .unwrap();
+    let mut tx = ground
+        .publisher::<GroundCommand>(Topic::GroundCommand)
+        .unwrap();
+    wait_for("the ground station to match", DISCOVERY_TIMEOUT, || {
+        tx.subscriber_count() > 0 && rx.publisher_count() > 0
+    });
+    let sent: Vec<GroundCommand> = (0..3).map(|i| distinct::<GroundCommand>(i * 100)).collect();
+    for m in &sent {
+        tx.publish(m).unwrap();
+    }
+    let mut got = Vec::new();
+    wait_for("3 ground commands", DISCOVERY_TIMEOUT, || {
+        while let Some(m) = rx.try_recv().unwrap() {
+            got.push(m);
+        }
+        got.len() >= 3
+    });
+    assert_eq!(got, sent);
+    assert_eq!(rx.foreign(), 0);
+    assert_eq!(rx.topic(), "ground_command");
 }

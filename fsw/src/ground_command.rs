@@ -1,0 +1,243 @@
+//! Validation of one ground command (`zulu_msgs::GroundCommand`) against the FSW's state:
+//! what it asks for, or why it is refused. Pure and allocation-free; the FSW applies an
+//! accepted command at a frame boundary ([`crate::FlightSoftware::apply_ground_command`]).
+
+use zulu_msgs::{GroundCommand, GroundCommandCode, Time};
+
+/// Largest heading change a ground command may ask for (deg): the range the launch config
+/// allows for the planned maneuver (`[fsw] heading_change_deg`).
+pub const HEADING_CHANGE_MAX_DEG: f64 = 10.0;
+
+/// What an accepted ground command does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GroundAction {
+    /// Safe mode, held until [`GroundAction::ReleaseSafeMode`].
+    EnterSafeMode,
+    /// Lift the ground hold of safe mode (the FSW's own recovery rule then decides).
+    ReleaseSafeMode,
+    /// Retarget the lateral maneuver to the reference direction plus this change (rad).
+    HeadingChange { change_rad: f64 },
+}
+
+/// Why a ground command was refused (one counter each in `FswTelemetry::ground_rejected_*`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GroundRejection {
+    /// A NaN or infinite value.
+    NonFinite,
+    /// A code that is none of [`GroundCommandCode`].
+    UnknownCode,
+    /// A heading change beyond [`HEADING_CHANGE_MAX_DEG`], or a malformed stamp.
+    OutOfRange,
+    /// `seq` equal to the last accepted one (a retransmission).
+    Duplicate,
+    /// `seq` below the last accepted one.
+    OutOfOrder,
+    /// The stamp is more than the allowed age away from the FSW's time (either way), or the
+    /// FSW has no time yet (no sensor frame accepted).
+    Stale,
+}
+
+/// The FSW state a ground command is checked against.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundContext {
+    /// `seq` of the last accepted ground command.
+    pub last_seq: Option<u64>,
+    /// The FSW's time: the stamp of its last accepted sensor frame.
+    pub now: Option<Time>,
+    /// Largest allowed |FSW time - command stamp| (s).
+    pub max_age_s: f64,
+}
+
+/// Checks `cmd`: values first (non-finite, code, range), then its sequence number, then its
+/// age, so a retransmitted command is a duplicate however old it is.
+///
+/// ```
+/// use zulu_fsw::ground_command::{check_ground_command, GroundAction, GroundContext};
+/// use zulu_msgs::{GroundCommand, GroundCommandCode, Time};
+/// let ctx = GroundContext { last_seq: None, now: Some(Time::from_secs_f64(20.0)), max_age_s: 5.0 };
+/// let cmd = GroundCommand { seq: 1, stamp: Time::from_secs_f64(19.5),
+///     code: GroundCommandCode::SafeModeEnter as u8, heading_change_rad: 0.0 };
+/// assert_eq!(check_ground_command(&cmd, &ctx), Ok(GroundAction::EnterSafeMode));
+/// ```
+pub fn check_ground_command(
+    cmd: &GroundCommand,
+    ctx: &GroundContext,
+) -> Result<GroundAction, GroundRejection> {
+    if !cmd.heading_change_rad.is_finite() {
+        return Err(GroundRejection::NonFinite);
+    }
+    let code = GroundCommandCode::from_u8(cmd.code).ok_or(GroundRejection::UnknownCode)?;
+    let stamp_ok = cmd.stamp.sec >= 0 && cmd.stamp.nanosec < 1_000_000_000;
+    let change_ok = cmd.heading_change_rad.abs() <= HEADING_CHANGE_MAX_DEG.to_radians() + 1e-12;
+    if !stamp_ok || (code == GroundCommandCode::HeadingChange && !change_ok) {
+        return Err(GroundRejection::OutOfRange);
+    }
+    match ctx.last_seq {
+        Some(last) if cmd.seq == last => return Err(GroundRejection::Duplicate),
+        Some(last) if cmd.seq < last => return Err(GroundRejection::OutOfOrder),
+        _ => {}
+    }
+    let Some(now) = ctx.now else {
+        return Err(GroundRejection::Stale);
+    };
+    let age_s = (now.as_nanos() - cmd.stamp.as_nanos()) as f64 * 1e-9;
+    // Written so that a NaN age (it cannot be one) would also be refused.
+    if !(age_s.abs() <= ctx.max_age_s) {
+        return Err(GroundRejection::Stale);
+    }
+    Ok(match code {
+        GroundCommandCode::SafeModeEnter => GroundAction::EnterSafeMode,
+        GroundCommandCode::SafeModeExit => GroundAction::ReleaseSafeMode,
+        GroundCommandCode::HeadingChange => GroundAction::HeadingChange {
+            change_rad: cmd.heading_change_rad,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx(last_seq: Option<u64>, now_s: f64) -> GroundContext {
+        GroundContext {
+            last_seq,
+            now: Some(Time::from_secs_f64(now_s)),
+            max_age_s: 5.0,
+        }
+    }
+
+    fn cmd(seq: u64, t_s: f64, code: GroundCommandCode) -> GroundCommand {
+        GroundCommand {
+            seq,
+            stamp: Time::from_secs_f64(t_s),
+            code: code as u8,
+            heading_change_rad: 0.0,
+        }
+    }
+
+    #[test]
+    fn each_code_gives_its_action() {
+        let c = ctx(Some(3), 20.0);
+        assert_eq!(
+            check_ground_command(&cmd(4, 20.0, GroundCommandCode::SafeModeEnter), &c),
+            Ok(GroundAction::EnterSafeMode)
+        );
+        assert_eq!(
+            check_ground_command(&cmd(9, 20.0, GroundCommandCode::SafeModeExit), &c),
+            Ok(GroundAction::ReleaseSafeMode)
+        );
+        let mut h = cmd(5, 20.0, GroundCommandCode::HeadingChange);
+        h.heading_change_rad = -3f64.to_radians();
+        assert_eq!(
+            check_ground_command(&h, &c),
+            Ok(GroundAction::HeadingChange {
+                change_rad: -3f64.to_radians()
+            })
+        );
+        // The first command may take any seq, 0 included.
+        assert!(check_ground_command(
+            &cmd(0, 20.0, GroundCommandCode::SafeModeExit),
+            &ctx(None, 20.0)
+        )
+        .is_ok());
+    }
+
+    #[test]
+    fn each_rejection() {
+        let c = ctx(Some(10), 20.0);
+        let ok = cmd(11, 19.0, GroundCommandCode::SafeModeEnter);
+        assert!(check_ground_command(&ok, &c).is_ok());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let m = GroundCommand {
+                heading_change_rad: bad,
+                ..ok
+            };
+            assert_eq!(
+                check_ground_command(&m, &c),
+                Err(GroundRejection::NonFinite)
+            );
+        }
+        for code in [0u8, 4, 99, 255] {
+            let m = GroundCommand { code, ..ok };
+            assert_eq!(
+                check_ground_command(&m, &c),
+                Err(GroundRejection::UnknownCode)
+            );
+        }
+        let mut h = cmd(11, 19.0, GroundCommandCode::HeadingChange);
+        h.heading_change_rad = 10.5f64.to_radians();
+        assert_eq!(
+            check_ground_command(&h, &c),
+            Err(GroundRejection::OutOfRange)
+        );
+        h.heading_change_rad = -10f64.to_radians();
+        assert!(
+            check_ground_command(&h, &c).is_ok(),
+            "the limit itself is allowed"
+        );
+        // A heading value is only range-checked for the heading command.
+        let m = GroundCommand {
+            heading_change_rad: 1.0,
+            ..ok
+        };
+        assert!(check_ground_command(&m, &c).is_ok());
+        let mut m = ok;
+        m.stamp.nanosec = 1_000_000_000;
+        assert_eq!(
+            check_ground_command(&m, &c),
+            Err(GroundRejection::OutOfRange)
+        );
+        m.stamp = Time {
+            sec: -1,
+            nanosec: 0,
+        };
+        assert_eq!(
+            check_ground_command(&m, &c),
+            Err(GroundRejection::OutOfRange)
+        );
+        assert_eq!(
+            check_ground_command(&GroundCommand { seq: 10, ..ok }, &c),
+            Err(GroundRejection::Duplicate)
+        );
+        assert_eq!(
+            check_ground_command(&GroundCommand { seq: 2, ..ok }, &c),
+            Err(GroundRejection::OutOfOrder)
+        );
+        // Stale: older than the allowed age, or as far ahead; the limit itself passes.
+        assert_eq!(
+            check_ground_command(&cmd(11, 14.99, GroundCommandCode::SafeModeEnter), &c),
+            Err(GroundRejection::Stale)
+        );
+        assert_eq!(
+            check_ground_command(&cmd(11, 25.01, GroundCommandCode::SafeModeEnter), &c),
+            Err(GroundRejection::Stale)
+        );
+        assert!(check_ground_command(&cmd(11, 15.0, GroundCommandCode::SafeModeEnter), &c).is_ok());
+        // No FSW time yet: nothing to check the stamp against.
+        let none = GroundContext { now: None, ..c };
+        assert_eq!(
+            check_ground_command(&ok, &none),
+            Err(GroundRejection::Stale)
+        );
+    }
+
+    #[test]
+    fn values_are_checked_before_the_sequence_and_the_sequence_before_the_age() {
+        let c = ctx(Some(10), 100.0);
+        // An unknown code with a repeated seq is an unknown code.
+        let m = GroundCommand {
+            seq: 10,
+            code: 42,
+            ..cmd(10, 100.0, GroundCommandCode::SafeModeEnter)
+        };
+        assert_eq!(
+            check_ground_command(&m, &c),
+            Err(GroundRejection::UnknownCode)
+        );
+        // An old retransmission is a duplicate, not stale.
+        assert_eq!(
+            check_ground_command(&cmd(10, 1.0, GroundCommandCode::SafeModeEnter), &c),
+            Err(GroundRejection::Duplicate)
+        );
+    }
+}
