@@ -480,9 +480,15 @@ def test_every_topic_comes_at_its_configured_rate_in_sim_time(watched_flight):
     assert not bad, f"off rate (want Hz, got Hz, samples): {bad}"
 
 
+@pytest.mark.skipif(os.environ.get("ZULU_REALTIME_TESTS") != "1",
+                    reason="real-time test: opt in with ZULU_REALTIME_TESTS=1 on a host that "
+                           "holds a 100 Hz loop on time (docs/timing.md); the sim-time rate "
+                           "test above checks the configured rates in every run")
 def test_realtime_flight_delivers_every_topic_at_its_default_rate(realtime_flight):
     """The wall-clock receive rate (DDS receive timestamps) of each stream is its documented
-    default rate +/- 10%, during a 10 s real-time flight."""
+    default rate +/- 10%, during a 10 s real-time flight. Opt-in, as the other real-time
+    tests: on this shared VM the host deschedules the vCPUs for up to 80 ms (docs/timing.md),
+    the FSW loses frames and its telemetry rate falls to 44-50 Hz of the 50 (seen in CI)."""
     streams = realtime_flight.streams()
     rates = realtime_flight.configured_rates_hz()
     for name, want in DEFAULT_RATES_HZ.items():

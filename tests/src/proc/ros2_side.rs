@@ -25,6 +25,13 @@ use crate::config::{self, RunConfig, Transport, ZuluConfig};
 /// arrived): it bounds an inbound command's extra latency and the queue's fill time.
 pub const SIDE_IDLE_SLEEP: Duration = Duration::from_millis(1);
 
+/// How long the side keeps its node after the last sample, when it published any:
+/// `ros2-client` offers no wait for acknowledgments, and RustDDS sends from its own event
+/// thread, so a node dropped right after its last write can take that write (the final
+/// "finished" heartbeat) with it; within this time a reader gets it, or asks for it again
+/// (reliable heartbeat / NACK repair).
+const SIDE_LINGER: Duration = Duration::from_millis(250);
+
 /// Outbound samples published per round before inbound subscriptions are polled again.
 const OUTBOUND_BATCH: usize = 256;
 
@@ -507,6 +514,9 @@ fn run_side(mut parts: Parts) -> SideStats {
         outlets: parts.outlets.report(),
         inbound: parts.inbound.iter().map(|i| i.report()).collect(),
     };
+    if stats.outlets.iter().any(|o| o.published > 0) {
+        std::thread::sleep(SIDE_LINGER);
+    }
     drop(parts.node);
     stats
 }
