@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use crate::config::{FswSection, LaunchConfig, Mode, Section};
 use crate::flight::merge::{merge_flight, summary_json};
-use crate::flight::timing::timing_report;
+use crate::flight::timing::{timing_samples, TimingReport};
 use crate::proc::{install_stop_handler, monotonic_ns, stop_requested};
 use zulu_bus::iox2::RunPrefix;
 
@@ -301,8 +301,9 @@ pub fn fly<F: FswSection, P: Section>(
         "prefix": prefix.as_str(),
     });
     if cfg.run.mode == Mode::Realtime {
-        match timing_report(&out) {
-            Ok(rep) => {
+        match timing_samples(&out) {
+            Ok(samples) => {
+                let rep = TimingReport::from_samples(&samples);
                 let ctx = serde_json::json!({
                     "sched_policy": fsw_stats["rt"]["sched_policy"],
                     "fsw_core": cfg.cores.fsw_core,
@@ -320,7 +321,9 @@ pub fn fly<F: FswSection, P: Section>(
                 );
                 extra["timing"] = tj;
                 // One histogram PNG per distribution, next to timing.json (issue 6).
-                if let Err(e) = crate::timing_plots::write_timing_histograms(&out, &cfg.timing) {
+                if let Err(e) =
+                    crate::timing_plots::write_timing_histograms(&out, &samples, &cfg.timing)
+                {
                     problems.push(format!("timing histograms: {e}"));
                 }
                 for b in rep.broken_budgets(&cfg.timing) {

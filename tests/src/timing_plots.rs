@@ -2,11 +2,8 @@
 //! per distribution, counts on a log scale so the rare slow cycles that budgets are about
 //! stay visible next to the tens of thousands of ordinary ones.
 //!
-//! The samples are read from the processes' timing records (`fsw_timing.csv`,
-//! `plant_timing.csv`) with the same selection `timing.json` uses (see
-//! [`crate::flight::timing`]): every FSW cycle for the release jitter, cycles that had a
-//! sensor frame for the compute time, and frames whose command came back in time for the
-//! sensor-to-command latency.
+//! The samples are the ones `timing.json` summarises ([`TimingSamples`], read once from the
+//! processes' timing records by [`crate::flight::timing::timing_samples`]).
 
 use std::path::Path;
 
@@ -14,19 +11,19 @@ use plotters::prelude::*;
 
 use crate::config::TimingConfig;
 use crate::flight::percentiles::{percentiles, Percentiles};
-use crate::record::Table;
+use crate::flight::timing::TimingSamples;
 
 /// Bins per histogram: fine enough to separate a 1 us median from a 10 us tail on a
 /// 0..max axis, coarse enough that each bar is several pixels wide.
 const BINS: usize = 120;
 
 /// One distribution to draw.
-struct Distribution {
+struct Distribution<'a> {
     /// File name in the run's output folder.
     file: &'static str,
     title: &'static str,
     x_label: &'static str,
-    samples_us: Vec<f64>,
+    samples_us: &'a [f64],
     /// The budget drawn as a red line, when the config holds one for this distribution.
     budget_us: Option<(f64, &'static str)>,
 }
@@ -38,50 +35,41 @@ pub const HISTOGRAM_FILES: [&str; 3] = [
     "timing_sensor_to_command_us.png",
 ];
 
-fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<f64>, String> {
-    let c = t.col(col)?;
-    Ok(t.rows
-        .iter()
-        .filter(|r| keep(r))
-        .map(|r| r[c] * 1e-3)
-        .collect())
-}
-
-fn distributions(dir: &Path, b: &TimingConfig) -> Result<Vec<Distribution>, String> {
-    let fsw = Table::read(&dir.join("fsw_timing.csv"))?;
-    let plant = Table::read(&dir.join("plant_timing.csv"))?;
-    let had = fsw.col("had_frame")?;
-    let lat = plant.col("sensor_to_command_ns")?;
-    Ok(vec![
+fn distributions<'a>(s: &'a TimingSamples, b: &TimingConfig) -> Vec<Distribution<'a>> {
+    vec![
         Distribution {
             file: HISTOGRAM_FILES[0],
             title: "FSW release jitter (actual wake-up - scheduled absolute release)",
             x_label: "release jitter (us)",
-            samples_us: column_us(&fsw, "release_jitter_ns", |_| true)?,
+            samples_us: &s.release_jitter_us,
             budget_us: Some((b.jitter_budget_us, "jitter budget (p99.9)")),
         },
         Distribution {
             file: HISTOGRAM_FILES[1],
             title: "FSW compute time (sensor frame taken - command sent)",
             x_label: "compute time (us)",
-            samples_us: column_us(&fsw, "compute_ns", |r| r[had] != 0.0)?,
+            samples_us: &s.fsw_compute_us,
             budget_us: Some((b.compute_budget_us, "compute budget (max)")),
         },
         Distribution {
             file: HISTOGRAM_FILES[2],
             title: "Sensor-to-command latency (plant publish - plant receipt, CLOCK_MONOTONIC)",
             x_label: "sensor-to-command latency (us)",
-            samples_us: column_us(&plant, "sensor_to_command_ns", |r| r[lat] >= 0.0)?,
+            samples_us: &s.sensor_to_command_us,
             budget_us: None,
         },
-    ])
+    ]
 }
 
 /// Draws one histogram PNG per timing distribution of the run in `dir`, into `dir`; returns
 /// the file names written.
-pub fn write_timing_histograms(dir: &Path, budgets: &TimingConfig) -> Result<Vec<String>, String> {
+pub fn write_timing_histograms(
+    dir: &Path,
+    samples: &TimingSamples,
+    budgets: &TimingConfig,
+) -> Result<Vec<String>, String> {
     let mut written = Vec::new();
-    for d in distributions(dir, budgets)? {
+    for d in distributions(samples, budgets) {
         draw(&d, &dir.join(d.file))?;
         written.push(d.file.to_string());
     }
@@ -101,7 +89,7 @@ fn histogram(v: &[f64], hi: f64) -> Vec<u64> {
 
 fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
-    let p: Percentiles = percentiles(d.samples_us.clone());
+    let p: Percentiles = percentiles(d.samples_us.to_vec());
     // The axis spans the whole sample (the max is the point of a timing plot) and the
     // budget line when it is near enough to be read against the data.
     let mut hi = p.max.max(1.0);
@@ -111,7 +99,7 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
         }
     }
     let hi = hi * 1.05;
-    let counts = histogram(&d.samples_us, hi);
+    let counts = histogram(d.samples_us, hi);
     let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64;
     let w = hi / BINS as f64;
 

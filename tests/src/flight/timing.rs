@@ -20,6 +20,20 @@ pub struct TimingReport {
     pub sensor_to_command_us: Percentiles,
 }
 
+/// The per-cycle samples of one real-time run (us), selected once for both `timing.json` and
+/// the histograms (`crate::timing_plots`): every FSW cycle for the release jitter, cycles
+/// that had a sensor frame for the compute time, frames whose command came back in time for
+/// the sensor-to-command latency.
+#[derive(Debug, Clone)]
+pub struct TimingSamples {
+    pub frames: usize,
+    pub deadline_misses: u64,
+    pub overruns: u64,
+    pub release_jitter_us: Vec<f64>,
+    pub fsw_compute_us: Vec<f64>,
+    pub sensor_to_command_us: Vec<f64>,
+}
+
 fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<f64>, String> {
     let c = t.col(col)?;
     Ok(t.rows
@@ -30,26 +44,36 @@ fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<
 }
 
 /// Reads `fsw_timing.csv` and `plant_timing.csv` in `dir`.
-pub fn timing_report(dir: &Path) -> Result<TimingReport, String> {
+pub fn timing_samples(dir: &Path) -> Result<TimingSamples, String> {
     let fsw = Table::read(&dir.join("fsw_timing.csv"))?;
     let plant = Table::read(&dir.join("plant_timing.csv"))?;
     let had = fsw.col("had_frame")?;
     let over = fsw.col("overrun")?;
     let miss = plant.col("deadline_miss")?;
     let lat = plant.col("sensor_to_command_ns")?;
-    Ok(TimingReport {
+    Ok(TimingSamples {
         frames: plant.rows.len(),
         deadline_misses: plant.rows.iter().filter(|r| r[miss] != 0.0).count() as u64,
         overruns: fsw.rows.iter().filter(|r| r[over] != 0.0).count() as u64,
-        release_jitter_us: percentiles(column_us(&fsw, "release_jitter_ns", |_| true)?),
-        fsw_compute_us: percentiles(column_us(&fsw, "compute_ns", |r| r[had] != 0.0)?),
-        sensor_to_command_us: percentiles(column_us(&plant, "sensor_to_command_ns", |r| {
-            r[lat] >= 0.0
-        })?),
+        release_jitter_us: column_us(&fsw, "release_jitter_ns", |_| true)?,
+        fsw_compute_us: column_us(&fsw, "compute_ns", |r| r[had] != 0.0)?,
+        sensor_to_command_us: column_us(&plant, "sensor_to_command_ns", |r| r[lat] >= 0.0)?,
     })
 }
 
 impl TimingReport {
+    /// The counts and percentiles of `s`.
+    pub fn from_samples(s: &TimingSamples) -> Self {
+        Self {
+            frames: s.frames,
+            deadline_misses: s.deadline_misses,
+            overruns: s.overruns,
+            release_jitter_us: percentiles(s.release_jitter_us.clone()),
+            fsw_compute_us: percentiles(s.fsw_compute_us.clone()),
+            sensor_to_command_us: percentiles(s.sensor_to_command_us.clone()),
+        }
+    }
+
     /// The budgets that broke, each with by how much.
     pub fn broken_budgets(&self, b: &TimingConfig) -> Vec<String> {
         let mut out = Vec::new();
