@@ -8,34 +8,13 @@ use common::*;
 use zulu_fsw::{FlightSoftware, FswConfig};
 use zulu_msgs::{ActuatorCommand, FlightPhase};
 
-fn mount() -> f64 {
-    0.7f64.to_radians()
-}
-
-fn within_limits(c: &ActuatorCommand) -> bool {
-    let five = 5f64.to_radians() + 1e-12;
-    c.gimbal_pitch_cmd_rad
-        .iter()
-        .all(|d| d.is_finite() && (d - mount()).abs() <= five)
-        && c.gimbal_yaw_cmd_rad
-            .iter()
-            .all(|d| d.is_finite() && d.abs() <= five)
-        && c.rcs_throttle
-            .iter()
-            .all(|u| u.is_finite() && u.abs() <= 1.0)
-}
-
 #[test]
 fn new_rejects_a_bad_config() {
-    let e = FlightSoftware::new(
-        params(),
-        FswConfig {
-            rate_hz: 20,
-            ..FswConfig::default()
-        },
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("rate_hz"), "{e}");
+    let e = config_error(FswConfig {
+        rate_hz: 20,
+        ..FswConfig::default()
+    });
+    assert!(e.contains("rate_hz"), "{e}");
 }
 
 #[test]

@@ -9,10 +9,6 @@ use zulu_fsw::ground_command::{GroundAction, GroundRejection};
 use zulu_fsw::{FlightSoftware, FswConfig};
 use zulu_msgs::{FlightPhase, GroundCommand, GroundCommandCode};
 
-fn mount() -> f64 {
-    0.7f64.to_radians()
-}
-
 fn command(seq: u64, t_s: f64, code: GroundCommandCode) -> GroundCommand {
     GroundCommand {
         seq,
@@ -227,15 +223,11 @@ fn the_age_limit_is_the_configured_one() {
         fsw.apply_ground_command(&command(2, 8.99, GroundCommandCode::SafeModeExit)),
         Err(GroundRejection::Stale)
     );
-    let e = FlightSoftware::new(
-        params(),
-        FswConfig {
-            ground_command_max_age_s: 0.0,
-            ..FswConfig::default()
-        },
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("ground_command_max_age_s"), "{e}");
+    let e = config_error(FswConfig {
+        ground_command_max_age_s: 0.0,
+        ..FswConfig::default()
+    });
+    assert!(e.contains("ground_command_max_age_s"), "{e}");
 }
 
 /// xorshift64*: deterministic random ground commands between the frames of a flight.
@@ -250,7 +242,6 @@ fn random_ground_commands_never_panic_nor_command_out_of_limits() {
     };
     let specials = [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e300, -0.0];
     let mut fsw = fsw();
-    let five = 5f64.to_radians() + 1e-12;
     let mut outcomes = 0u64;
     for k in 0..20_000u64 {
         if next() % 8 == 0 {
@@ -272,18 +263,7 @@ fn random_ground_commands_never_panic_nor_command_out_of_limits() {
             outcomes += 1;
         }
         let c = fsw.step(&frame(k));
-        assert!(
-            c.gimbal_pitch_cmd_rad
-                .iter()
-                .all(|d| d.is_finite() && (d - mount()).abs() <= five)
-                && c.gimbal_yaw_cmd_rad
-                    .iter()
-                    .all(|d| d.is_finite() && d.abs() <= five)
-                && c.rcs_throttle
-                    .iter()
-                    .all(|u| u.is_finite() && u.abs() <= 1.0),
-            "k {k}: {c:?}"
-        );
+        assert!(within_limits(&c), "k {k}: {c:?}");
     }
     let tm = fsw.telemetry();
     let counted = tm.ground_accepted

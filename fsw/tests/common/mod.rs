@@ -58,6 +58,34 @@ pub fn fsw() -> zulu_fsw::FlightSoftware {
     zulu_fsw::FlightSoftware::new(params(), FswConfig::default()).unwrap()
 }
 
+/// The error text `FlightSoftware::new` gives for `cfg` (the test's config must be refused).
+pub fn config_error(cfg: FswConfig) -> String {
+    match zulu_fsw::FlightSoftware::new(params(), cfg) {
+        Ok(_) => panic!("the config was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The engines' pitch mount (fsw_params.toml, seed 0.7 deg): gimbal commands are about it.
+pub fn mount() -> f64 {
+    0.7f64.to_radians()
+}
+
+/// Every command of `c` finite and inside its limit: gimbals within +/-5 deg of the mount
+/// (pitch) or of zero (yaw), RCS throttles within +/-1.
+pub fn within_limits(c: &zulu_msgs::ActuatorCommand) -> bool {
+    let five = 5f64.to_radians() + 1e-12;
+    c.gimbal_pitch_cmd_rad
+        .iter()
+        .all(|d| d.is_finite() && (d - mount()).abs() <= five)
+        && c.gimbal_yaw_cmd_rad
+            .iter()
+            .all(|d| d.is_finite() && d.abs() <= five)
+        && c.rcs_throttle
+            .iter()
+            .all(|u| u.is_finite() && u.abs() <= 1.0)
+}
+
 /// A plausible frame `k` at 100 Hz in planar flight along north: attitude on the command
 /// profile, alpha = theta - gamma, qbar from the altitude.
 pub fn frame(k: u64) -> SensorFrame {

@@ -26,43 +26,8 @@ use zulu_bus::ros2::{Ros2Config, Ros2Node};
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, SensorFrame, Time};
 
-/// `--name value` from the command line (cargo bench also passes `--bench`, ignored).
-fn arg(name: &str, default: u64) -> u64 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .map(|v| {
-            v.parse()
-                .unwrap_or_else(|_| panic!("{name} {v}: not a number"))
-        })
-        .unwrap_or(default)
-}
-
-/// Order statistics of one transport's round trips, in microseconds.
-#[derive(Debug, Clone, Copy)]
-struct Stats {
-    median_us: f64,
-    p99_us: f64,
-    p999_us: f64,
-    max_us: f64,
-}
-
-fn stats(mut samples: Vec<Duration>) -> Stats {
-    samples.sort();
-    let us = |d: Duration| d.as_secs_f64() * 1e6;
-    // Nearest rank, as tests/src/flight/percentiles.rs does for timing.json.
-    let at = |q: f64| {
-        let rank = ((samples.len() as f64) * q).ceil() as usize;
-        us(samples[rank.clamp(1, samples.len()) - 1])
-    };
-    Stats {
-        median_us: at(0.5),
-        p99_us: at(0.99),
-        p999_us: at(0.999),
-        max_us: us(*samples.last().expect("at least one round trip")),
-    }
-}
+mod support;
+use support::{arg, poll, stats};
 
 /// Pins the calling thread; says so when the machine does not have that core.
 fn pin(core: usize, who: &str) {
@@ -70,21 +35,6 @@ fn pin(core: usize, who: &str) {
     match ids.into_iter().find(|c| c.id == core) {
         Some(id) if core_affinity::set_for_current(id) => {}
         _ => eprintln!("round_trip: warning: {who} thread could not be pinned to core {core}"),
-    }
-}
-
-/// Busy-polls `f` until it yields, for at most 5 s (a lost sample fails the bench loudly).
-fn poll<T>(what: &str, mut f: impl FnMut() -> Option<T>) -> T {
-    let start = Instant::now();
-    loop {
-        if let Some(v) = f() {
-            return v;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "round_trip: no {what} within 5 s"
-        );
-        std::hint::spin_loop();
     }
 }
 

@@ -10,55 +10,15 @@
 //! cargo run --release -p zulu_bus --example ros2_round_trip -- [--domain N] [--frames N]
 //! ```
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use zulu_bus::ros2::{Ros2Config, Ros2Node};
 use zulu_bus::{BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, SensorFrame, Time};
 
-fn arg(name: &str, default: u64) -> u64 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .map(|v| {
-            v.parse()
-                .unwrap_or_else(|_| panic!("{name} {v}: not a number"))
-        })
-        .unwrap_or(default)
-}
-
-struct Stats {
-    median_us: f64,
-    p99_us: f64,
-    max_us: f64,
-}
-
-fn stats(mut samples: Vec<Duration>) -> Stats {
-    samples.sort();
-    let us = |d: Duration| d.as_secs_f64() * 1e6;
-    let at = |q: f64| us(samples[((samples.len() - 1) as f64 * q).round() as usize]);
-    Stats {
-        median_us: at(0.5),
-        p99_us: at(0.99),
-        max_us: us(*samples.last().unwrap()),
-    }
-}
-
-/// Busy-polls `f` until it yields, for at most 5 s.
-fn poll<T>(what: &str, mut f: impl FnMut() -> Option<T>) -> T {
-    let start = Instant::now();
-    loop {
-        if let Some(v) = f() {
-            return v;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "no {what} within 5 s"
-        );
-        std::hint::spin_loop();
-    }
-}
+#[path = "../benches/support/mod.rs"]
+mod support;
+use support::{arg, poll, stats};
 
 fn main() -> Result<(), zulu_bus::BusError> {
     let domain = arg("--domain", 99) as u16;
