@@ -18,19 +18,35 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 
-def _build_publisher() -> str:
-    """Builds the example with cargo and returns its path (when run.sh did not pass one)."""
-    cmd = [
-        "cargo", "build", "--locked", "-p", "zulu_bus", "--features", "ros2",
-        "--example", "ros2_publisher", "--message-format=json-render-diagnostics",
-    ]
+def cargo_executable(cargo_args: list[str], name: str) -> str:
+    """Builds with `cargo build <cargo_args>` and returns the path of executable `name`."""
+    cmd = ["cargo", "build", "--locked", *cargo_args, "--message-format=json-render-diagnostics"]
     out = subprocess.run(cmd, cwd=REPO, check=True, stdout=subprocess.PIPE, text=True).stdout
     for line in out.splitlines():
         msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "ros2_publisher":
-            if msg.get("executable"):
-                return msg["executable"]
-    raise RuntimeError("cargo built no ros2_publisher executable")
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == name \
+                and msg.get("executable"):
+            return msg["executable"]
+    raise RuntimeError(f"cargo built no {name} executable")
+
+
+def _build_publisher() -> str:
+    """Builds the example with cargo and returns its path (when run.sh did not pass one)."""
+    return cargo_executable(["-p", "zulu_bus", "--features", "ros2", "--example", "ros2_publisher"],
+                            "ros2_publisher")
+
+
+@pytest.fixture(scope="session")
+def zulu_bin() -> str:
+    """The launcher (run.sh passes ZULU_BIN); built with the plant and fsw it starts."""
+    return os.environ.get("ZULU_BIN") or cargo_executable(
+        ["--release", "-p", "zulu", "-p", "zulu_fsw_app", "-p", "zulu_plant_app"], "zulu")
+
+
+def zulu_fly(zulu: str, config: str, out, sets: list[str]) -> list[str]:
+    """The command line of `zulu fly launch_configs/<config> --out <out> --set <each of sets>`."""
+    return [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),
+            *[a for s in sets for a in ("--set", s)]]
 
 
 @pytest.fixture(scope="session")

@@ -25,7 +25,6 @@ iceoryx2 flight it may reach rclpy only after the flight, discovery being slower
 import csv
 import json
 import math
-import os
 import subprocess
 import threading
 import time
@@ -34,8 +33,8 @@ from pathlib import Path
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from conftest import REPO
-from test_ros2_flight import FLIGHT_TIMEOUT_S, MONITOR_TOPICS, _build_launcher, domain_for
+from conftest import REPO, zulu_fly
+from test_ros2_flight import FLIGHT_TIMEOUT_S, MONITOR_TOPICS, domain_for
 from test_rust_publisher import message_class
 
 DURATION_S = 60.0
@@ -70,17 +69,13 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
     """Flies config with the extra --set keys; with ground_station, an rclpy node in the
     flight's domain runs script() (see the module doc) and forges actuator commands
     throughout. Returns the flight's log and what the ground station did."""
-    cmd = [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),
-           "--set", f"run.duration_s={DURATION_S}",
-           "--set", f"run.progress_period_s={PROGRESS_PERIOD_S}",
-           "--set", f"fsw.ground_command_max_age_s={MAX_AGE_S}",
-           "--set", f"ros2.domain_id={domain}"]
+    keys = [f"run.duration_s={DURATION_S}", f"run.progress_period_s={PROGRESS_PERIOD_S}",
+            f"fsw.ground_command_max_age_s={MAX_AGE_S}", f"ros2.domain_id={domain}"]
     if ground_station:
         # Rates rclpy keeps up with at lockstep speed (telemetry confirms each batch).
-        cmd += ["--set", "ros2.monitor_wait_s=20", "--set", "ros2.telemetry_rate_hz=5"]
-        cmd += [f"--set=ros2.{k}_rate_hz=1" for k in ("truth", "imu", "clock")]
-    for s in sets:
-        cmd += ["--set", s]
+        keys += ["ros2.monitor_wait_s=20", "ros2.telemetry_rate_hz=5"]
+        keys += [f"ros2.{k}_rate_hz=1" for k in ("truth", "imu", "clock")]
+    cmd = zulu_fly(zulu, config, out, keys + list(sets))
     if not ground_station:
         run = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              text=True, timeout=FLIGHT_TIMEOUT_S)
@@ -207,39 +202,34 @@ def num(row, key) -> float:
     return float(row[key])
 
 
-@pytest.fixture(scope="module")
-def zulu():
-    return os.environ.get("ZULU_BIN") or _build_launcher()
-
-
 def domain(offset: int) -> int:
     """A domain of its own per flight, away from test_ros2_flight's (offsets 7, 11, 15)."""
     return domain_for(offset)
 
 
 @pytest.fixture(scope="module")
-def reference(zulu, tmp_path_factory):
+def reference(zulu_bin, tmp_path_factory):
     """The same flight over iceoryx2, no ROS 2 at all: the flight without any ground station."""
     out = tmp_path_factory.mktemp("reference")
-    fly(zulu, "nominal_iox2.toml", out, domain(3), [], ground_station=False)
+    fly(zulu_bin, "nominal_iox2.toml", out, domain(3), [], ground_station=False)
     return out
 
 
 @pytest.fixture(scope="module")
-def commands_off(zulu, tmp_path_factory):
+def commands_off(zulu_bin, tmp_path_factory):
     out = tmp_path_factory.mktemp("ground_off")
-    seen = fly(zulu, "nominal_ros2.toml", out, domain(5), ["ros2.ground_commands=false"])
+    seen = fly(zulu_bin, "nominal_ros2.toml", out, domain(5), ["ros2.ground_commands=false"])
     return out, seen
 
 
 @pytest.fixture(scope="module", params=["ros2_bus", "iox2_with_monitor"])
-def commands_on(request, zulu, tmp_path_factory):
+def commands_on(request, zulu_bin, tmp_path_factory):
     out = tmp_path_factory.mktemp(f"ground_on_{request.param}")
     if request.param == "ros2_bus":
         config, sets = "nominal_ros2.toml", []
     else:
         config, sets = "nominal_iox2.toml", ["ros2.monitor=true"]
-    seen = fly(zulu, config, out, domain(19 + 2 * request.param_index),
+    seen = fly(zulu_bin, config, out, domain(19 + 2 * request.param_index),
                sets + ["ros2.ground_commands=true"])
     return out, seen
 

@@ -35,7 +35,7 @@ from pathlib import Path
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from conftest import REPO, own_domain_id
+from conftest import REPO, own_domain_id, zulu_fly
 
 PHASES = ["pre_release", "drift", "stage1", "stage2", "stage3", "coast", "safe"]
 BUS_TOPICS = {  # control traffic: on ROS 2 only when the bus itself is ROS 2
@@ -72,23 +72,6 @@ REALTIME_MONITOR_WAIT_S = 3.0
 FORGED_STAMP_S = -1000  # no real stamp is negative: marks the intruder's messages
 FLIGHT_TIMEOUT_S = 600.0
 RATE_TOLERANCE = 0.10
-
-
-def _build_launcher() -> str:
-    cmd = ["cargo", "build", "--release", "--locked", "-p", "zulu", "-p", "zulu_fsw_app",
-           "-p", "zulu_plant_app", "--message-format=json-render-diagnostics"]
-    out = subprocess.run(cmd, cwd=REPO, check=True, stdout=subprocess.PIPE, text=True).stdout
-    for line in out.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "zulu" \
-                and msg.get("executable"):
-            return msg["executable"]
-    raise RuntimeError("cargo built no zulu executable")
-
-
-@pytest.fixture(scope="module")
-def zulu_bin() -> str:
-    return os.environ.get("ZULU_BIN") or _build_launcher()
 
 
 def stamp_of(msg):
@@ -168,9 +151,8 @@ class Watched:
         try:
             t0 = time.monotonic()
             self.flight = subprocess.run(
-                [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),
-                 "--set", f"ros2.domain_id={domain}", "--set", f"ros2.monitor_wait_s={monitor_wait_s}",
-                 *[a for s in sets for a in ("--set", s)]],
+                zulu_fly(zulu, config, out, [f"ros2.domain_id={domain}",
+                                             f"ros2.monitor_wait_s={monitor_wait_s}", *sets]),
                 cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                 timeout=FLIGHT_TIMEOUT_S)
             self.wall_s = time.monotonic() - t0
