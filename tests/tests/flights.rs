@@ -1,55 +1,19 @@
 //! End-to-end flights through the real binaries: `zulu fly` starts `plant` and `fsw` over
 //! iceoryx2. Short flights (`--set run.duration_s=...`) keep the suite fast.
-//!
-//! `fsw` and `plant` live in other packages: `cargo test --workspace` builds them next to
-//! `zulu`; a test run that lacks them says how to build them.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-fn zulu() -> PathBuf {
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
-        let p = zulu.with_file_name(sibling);
-        assert!(
-            p.is_file(),
-            "{} is not built. Build the workspace's binaries first (cargo test --workspace does, \
-             or: cargo build --release -p zulu_plant_app -p zulu_fsw_app)",
-            p.display()
-        );
-    }
-    zulu
-}
-
-fn config(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../launch_configs")
-        .join(name)
-}
+mod common;
+use common::{config, stderr, summary, zulu};
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("zulu_flight_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::out_dir("flight", name)
 }
 
 fn fly(cfg: &str, out: &Path, sets: &[&str]) -> Output {
-    let mut cmd = Command::new(zulu());
-    cmd.arg("fly").arg(config(cfg)).arg("--out").arg(out);
-    for s in sets {
-        cmd.args(["--set", s]);
-    }
-    cmd.output().expect("run zulu")
-}
-
-fn summary(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("summary.json is JSON")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::fly(&config(cfg), out, sets)
 }
 
 /// flight.csv has exactly issue 5's columns, one row per FSW cycle.

@@ -8,16 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn zulu() -> PathBuf {
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
-        assert!(
-            zulu.with_file_name(sibling).is_file(),
-            "{sibling} is not built: cargo build --release -p zulu_plant_app -p zulu_fsw_app"
-        );
-    }
-    zulu
-}
+mod common;
 
 fn record_rows(path: &Path) -> u64 {
     std::fs::read_to_string(path)
@@ -40,17 +31,12 @@ fn python_mcap_ros2_decodes_every_message_of_a_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap_third_party");
     let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(zulu())
-        .arg("fly")
-        .arg(root.join("../launch_configs/nominal_iox2.toml"))
-        .args(["--out", dir.to_str().unwrap(), "--set", "run.duration_s=20"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = common::fly(
+        &common::config("nominal_iox2.toml"),
+        &dir,
+        &["run.duration_s=20"],
     );
+    assert!(out.status.success(), "{}", common::stderr(&out));
 
     let venv = Command::new(root.join("python/setup_venv.sh"))
         .output()

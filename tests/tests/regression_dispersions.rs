@@ -10,8 +10,9 @@
 //! The flights run one at a time (each process busy-polls its pinned core).
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::Mutex;
+
+mod common;
 
 use zulu::output::flight_table::FlightTable;
 use zulu::record::Table;
@@ -28,30 +29,14 @@ fn fly(config: &str) -> Run {
     let _one = ONE_FLIGHT_AT_A_TIME
         .lock()
         .unwrap_or_else(|p| p.into_inner());
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
-        assert!(
-            zulu.with_file_name(sibling).is_file(),
-            "{sibling} is not built: cargo build --release -p zulu_plant_app -p zulu_fsw_app"
-        );
-    }
-    let cfg = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../launch_configs")
-        .join(config);
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("regression_{}", config.trim_end_matches(".toml")));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(&zulu)
-        .arg("fly")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let out = common::fly::<&str>(&common::config(config), &dir, &[]);
     assert!(
         out.status.success(),
         "zulu fly {config}: {}",
-        String::from_utf8_lossy(&out.stderr)
+        common::stderr(&out)
     );
     let summary =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();

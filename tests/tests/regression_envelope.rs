@@ -9,8 +9,9 @@
 //! * `plots/*.png`: one PNG per seed figure 3.21-3.31.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
+
+mod common;
 
 use zulu::output::envelope::{evaluate, EnvelopeRow};
 use zulu::output::flight_table::FlightTable;
@@ -24,30 +25,16 @@ struct Nominal {
 }
 
 fn fly_nominal() -> Result<Nominal, String> {
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
-        if !zulu.with_file_name(sibling).is_file() {
-            return Err(format!(
-                "{sibling} is not built next to {}: cargo build --release -p zulu_plant_app -p zulu_fsw_app",
-                zulu.display()
-            ));
-        }
-    }
+    common::zulu_checked()?;
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("regression_nominal_iox2");
     let _ = std::fs::remove_dir_all(&dir);
-    let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../launch_configs/nominal_iox2.toml");
-    let out = Command::new(&zulu)
-        .arg("fly")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .map_err(|e| format!("cannot run zulu: {e}"))?;
+    let cfg = common::config("nominal_iox2.toml");
+    let out = common::fly::<&str>(&cfg, &dir, &[]);
     if !out.status.success() {
         return Err(format!(
             "zulu fly {} failed: {}",
             cfg.display(),
-            String::from_utf8_lossy(&out.stderr)
+            common::stderr(&out)
         ));
     }
     let summary: serde_json::Value = serde_json::from_str(

@@ -19,34 +19,21 @@
 //! timing machinery is broken.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::Mutex;
+
+mod common;
+use common::stderr;
+
+fn out_dir(name: &str) -> PathBuf {
+    common::out_dir("timing", name)
+}
 
 /// Held by every test that flies in real time: one real-time flight on the cores at a time.
 static CORES: Mutex<()> = Mutex::new(());
 
 const DURATION_S: f64 = 20.0;
 const RATE_HZ: f64 = 100.0;
-
-fn zulu() -> PathBuf {
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
-        let p = zulu.with_file_name(sibling);
-        assert!(
-            p.is_file(),
-            "{} is not built. Build the workspace's binaries first (cargo test --workspace does, \
-             or: cargo build --release -p zulu_plant_app -p zulu_fsw_app)",
-            p.display()
-        );
-    }
-    zulu
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("zulu_timing_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// Flies the default real-time config for [`DURATION_S`] with extra `--set`s.
 fn fly_realtime(out: &Path, sets: &[String]) -> Output {
@@ -55,24 +42,15 @@ fn fly_realtime(out: &Path, sets: &[String]) -> Output {
 
 /// Flies the default real-time config for `duration_s` with extra `--set`s.
 fn fly_realtime_for(duration_s: f64, out: &Path, sets: &[String]) -> Output {
-    let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../launch_configs/realtime_iox2.toml");
-    let mut cmd = Command::new(zulu());
-    cmd.arg("fly").arg(cfg).arg("--out").arg(out);
-    cmd.args(["--set", &format!("run.duration_s={duration_s}")]);
-    for s in sets {
-        cmd.args(["--set", s]);
-    }
-    cmd.output().expect("run zulu")
+    let mut all = vec![format!("run.duration_s={duration_s}")];
+    all.extend_from_slice(sets);
+    common::fly(&common::config("realtime_iox2.toml"), out, &all)
 }
 
 fn timing_json(out: &Path) -> serde_json::Value {
     let p = out.join("timing.json");
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     serde_json::from_str(&text).expect("timing.json is JSON")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn f(v: &serde_json::Value, path: &[&str]) -> f64 {

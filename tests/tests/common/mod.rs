@@ -1,0 +1,67 @@
+//! What the end-to-end test files share: the `zulu` launcher with the `plant` and `fsw` it
+//! starts, the shipped configs, fresh output folders, and one `zulu fly` run.
+//!
+//! `fsw` and `plant` live in other packages: `cargo test --workspace` builds them next to
+//! `zulu`; a test run that lacks them says how to build them.
+
+#![allow(dead_code)]
+
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The launcher, or why it cannot fly (its processes are not built next to it).
+pub fn zulu_checked() -> Result<PathBuf, String> {
+    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
+    for sibling in ["plant", "fsw"] {
+        let p = zulu.with_file_name(sibling);
+        if !p.is_file() {
+            return Err(format!(
+                "{} is not built. Build the workspace's binaries first (cargo test --workspace \
+                 does, or: cargo build --release -p zulu_plant_app -p zulu_fsw_app)",
+                p.display()
+            ));
+        }
+    }
+    Ok(zulu)
+}
+
+/// The launcher; panics with the build hint when its processes are missing.
+pub fn zulu() -> PathBuf {
+    zulu_checked().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A shipped config, `launch_configs/<name>`.
+pub fn config(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../launch_configs")
+        .join(name)
+}
+
+/// An empty output folder of its own for test `name` of `suite`, under the system temp dir.
+pub fn out_dir(suite: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("zulu_{suite}_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// `zulu fly <config> --out <out> --set <each of sets>`, run to its end.
+pub fn fly<S: AsRef<OsStr>>(config: &Path, out: &Path, sets: &[S]) -> Output {
+    let mut cmd = Command::new(zulu());
+    cmd.arg("fly").arg(config).arg("--out").arg(out);
+    for s in sets {
+        cmd.arg("--set").arg(s);
+    }
+    cmd.output().expect("run zulu")
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The run's `summary.json`.
+pub fn summary(out: &Path) -> serde_json::Value {
+    let p = out.join("summary.json");
+    let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
