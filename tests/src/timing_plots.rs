@@ -12,6 +12,7 @@ use plotters::prelude::*;
 use crate::config::TimingConfig;
 use crate::flight::percentiles::{percentiles, Percentiles};
 use crate::flight::timing::TimingSamples;
+use crate::output::chart_style::{draw_axes, draw_legend, line_swatch};
 
 /// Bins per histogram: fine enough to separate a 1 us median from a 10 us tail on a
 /// 0..max axis, coarse enough that each bar is several pixels wide.
@@ -119,15 +120,7 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..hi, (0.8..top * 2.0).log_scale())
         .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(d.x_label)
-        .y_desc("cycles per bin (log scale)")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 20))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_axes(&mut chart, d.x_label, "cycles per bin (log scale)", 18).map_err(|e| err(&e))?;
     let bar = RGBColor(40, 90, 170);
     chart
         .draw_series(
@@ -156,9 +149,7 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
             ))
             .map_err(|e| err(&e))?
             .label(format!("{name} = {x:.1} us"))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-            });
+            .legend(line_swatch(color));
     }
     if let Some((b, name)) = d.budget_us.filter(|(b, _)| *b <= hi) {
         chart
@@ -168,16 +159,9 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
             ))
             .map_err(|e| err(&e))?
             .label(format!("{name} = {b:.0} us"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RED.stroke_width(3)));
+            .legend(line_swatch(RED));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 18))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_legend(&mut chart, 18).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }

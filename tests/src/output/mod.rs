@@ -3,6 +3,7 @@
 //! `shared/reference/seed-analysis.md` evaluated on the run). Also the golden-run tier used by
 //! the regression tests. See `docs/flight_records.md`.
 
+pub mod chart_style;
 pub mod envelope;
 pub mod flight_table;
 pub mod golden;

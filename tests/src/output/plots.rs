@@ -7,6 +7,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::chart_style::{draw_axes, draw_legend, line_swatch};
 use super::flight_table::FlightTable;
 
 /// Standard gravity for weight = mass * g0 (ft/s^2; the seed's weights are in lb).
@@ -322,33 +323,16 @@ fn draw(table: &FlightTable, fig: &Figure, path: &Path) -> Result<(), String> {
             b.caption(subtitle, ("sans-serif", 18));
         }
         let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label)
-            .y_desc(panel.y_label)
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(|e| err(&e))?;
+        draw_axes(&mut chart, panel.x_label, panel.y_label, 16).map_err(|e| err(&e))?;
         for (l, pts) in panel.lines.iter().zip(data) {
             let color = l.color;
             chart
                 .draw_series(LineSeries::new(pts, color.stroke_width(2)))
                 .map_err(|e| err(&e))?
                 .label(l.legend)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-                });
+                .legend(line_swatch(color));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 16))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))?;
+        draw_legend(&mut chart, 16).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
