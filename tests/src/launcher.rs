@@ -129,6 +129,7 @@ pub fn fly<F: FswSection, P: Section>(
     ] {
         let _ = std::fs::remove_file(out.join(stale));
     }
+    crate::record_csv::remove_binary_records(&out);
     let resolved = out.join("config.toml");
     std::fs::write(&resolved, cfg.to_toml())
         .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", resolved.display())))?;
@@ -256,6 +257,21 @@ pub fn fly<F: FswSection, P: Section>(
             .unwrap_or(serde_json::Value::Null)
     };
     let (plant_stats, fsw_stats) = (read_json("plant_stats.json"), read_json("fsw_stats.json"));
+    // The processes recorded binary CDR messages: their CSV record files are made here, one
+    // thread per file, before anything reads them.
+    match crate::record_csv::convert_run_records(&out) {
+        Ok(done) => {
+            for c in done.iter().filter(|c| c.dropped_partial) {
+                eprintln!(
+                    "zulu: {}: dropped a partial last message (its process stopped mid-write)",
+                    c.file.display()
+                );
+            }
+            // The CSVs hold every value bit for bit: the binaries are redundant now.
+            crate::record_csv::remove_binary_records(&out);
+        }
+        Err(e) => problems.push(e),
+    }
     // flight.mcap needs only the record files: written on its own thread from here on,
     // beside the merge, the summary and the plots.
     let mcap = crate::output::McapJob::start(&out);

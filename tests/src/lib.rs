@@ -6,5 +6,8 @@ pub mod launcher;
 pub mod output;
 pub mod proc;
 pub mod record;
+pub mod record_csv;
+pub mod record_file;
 mod record_row;
+pub mod record_types;
 pub mod timing_plots;

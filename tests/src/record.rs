@@ -1,8 +1,9 @@
-//! Run records: each process writes what it sends, one CSV row per message, from a
-//! non-real-time thread fed through a bounded lock-free SPSC queue (rtrb). The launcher
-//! merges the files by `seq` after the run (flight.csv, summary.json).
+//! Run records: each process records what it sends, one binary record (CDR messages) per
+//! row, from a non-real-time thread fed through a bounded lock-free SPSC queue (rtrb). After
+//! the run the launcher decodes them into CSV record files (`record_csv.rs`) and merges
+//! those by `seq` (flight.csv, summary.json).
 //!
-//! Columns are the message's serde fields flattened with `.` (`telemetry.seq`,
+//! CSV columns are the row's serde fields flattened with `.` (`telemetry.seq`,
 //! `pos_eci_ft.0`); numbers are written in Rust's shortest round-trip form, so the same
 //! values give the same bytes and reading them back gives the same `f64`.
 
@@ -12,6 +13,8 @@ use std::path::{Path, PathBuf};
 use std::thread::JoinHandle;
 
 use serde::Serialize;
+
+use crate::record_file::RecordRow;
 
 /// Flattens a serde value into (column, text) pairs.
 fn flatten(prefix: &str, v: &serde_json::Value, names: &mut Vec<String>, vals: &mut Vec<String>) {
@@ -56,8 +59,10 @@ pub fn columns<T: Serialize>(msg: &T) -> (Vec<String>, Vec<String>) {
     (names, vals)
 }
 
-/// The producer side of a record file, owned by a process's loop.
-pub struct RecordSink<T: Serialize + Send + 'static> {
+/// The producer side of a record file, owned by a process's loop: the loop pushes the row
+/// struct into a bounded lock-free queue; the recorder thread CDR-encodes it into the binary
+/// record file (`record_file.rs`). The CSV text is made on the ground (`record_csv.rs`).
+pub struct RecordSink<T: RecordRow> {
     tx: rtrb::Producer<T>,
     lossless: bool,
     dropped: u64,
@@ -65,9 +70,10 @@ pub struct RecordSink<T: Serialize + Send + 'static> {
     path: PathBuf,
 }
 
-impl<T: Serialize + Send + 'static> RecordSink<T> {
-    /// Starts the writer thread of `path`. `lossless`: [`Self::push`] waits for room (lockstep:
-    /// every row must be kept); otherwise a full queue drops the sample and counts it.
+impl<T: RecordRow> RecordSink<T> {
+    /// Starts the writer thread of the binary record file `path` (`<stem>.rec`, see
+    /// `record_csv::RECORDS`). `lossless`: [`Self::push`] waits for room (lockstep: every
+    /// row must be kept); otherwise a full queue drops the sample and counts it.
     pub fn spawn(path: &Path, capacity: usize, lossless: bool) -> std::io::Result<Self> {
         let (tx, mut rx) = rtrb::RingBuffer::<T>::new(capacity);
         let file = std::fs::File::create(path)?;
@@ -77,21 +83,16 @@ impl<T: Serialize + Send + 'static> RecordSink<T> {
                 // Never in a real-time loop's way (the thread inherits the loop's SCHED_FIFO).
                 crate::proc::leave_realtime();
                 let mut out = BufWriter::with_capacity(1 << 20, file);
+                crate::record_file::write_header::<T>(&mut out)?;
                 let mut rows = 0u64;
-                let mut line = String::with_capacity(4096);
+                // One buffer for every row: no allocation per message once it has grown.
+                let mut buf = Vec::with_capacity(4096);
                 loop {
                     let mut any = false;
                     while let Ok(msg) = rx.pop() {
-                        if rows == 0 {
-                            let names = crate::record_row::row_names(&msg)
-                                .map_err(std::io::Error::other)?;
-                            writeln!(out, "{}", names.join(","))?;
-                        }
-                        line.clear();
-                        crate::record_row::write_row(&msg, &mut line)
-                            .map_err(std::io::Error::other)?;
-                        line.push('\n');
-                        out.write_all(line.as_bytes())?;
+                        buf.clear();
+                        msg.encode(&mut buf).map_err(std::io::Error::other)?;
+                        out.write_all(&buf)?;
                         rows += 1;
                         any = true;
                     }
@@ -212,8 +213,8 @@ mod tests {
     fn rows_round_trip_exactly() {
         let dir = std::env::temp_dir().join(format!("zulu_record_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("t.csv");
-        let mut sink = RecordSink::spawn(&path, 4, true).unwrap();
+        let (bin, path) = (dir.join("t.rec"), dir.join("t.csv"));
+        let mut sink = RecordSink::spawn(&bin, 4, true).unwrap();
         let msgs: Vec<zulu_msgs::PlantTruth> = (0..100)
             .map(|k| zulu_msgs::PlantTruth {
                 seq: k,
@@ -225,6 +226,7 @@ mod tests {
             assert!(sink.push(*m));
         }
         assert_eq!(sink.finish().unwrap(), 100);
+        crate::record_csv::record_to_csv::<zulu_msgs::PlantTruth>(&bin, &path).unwrap();
         let t = Table::read(&path).unwrap();
         let (seq, alt) = (t.col("seq").unwrap(), t.col("alt_ft").unwrap());
         assert_eq!(t.rows.len(), 100);

@@ -10,6 +10,8 @@ use zulu::proc::{
     PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
+pub use zulu::record_types::FswRecord;
+use zulu::record_types::FswTiming;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
 
@@ -39,28 +41,6 @@ pub struct FswStats {
     pub max_cycle_time_ns: u64,
     pub end_reason: String,
     pub rt: RtStatus,
-}
-
-/// One row of `fsw_record.csv`: what the FSW sent in one cycle.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct FswRecord {
-    pub telemetry: FswTelemetry,
-    pub command: ActuatorCommand,
-}
-
-/// One row of `fsw_timing.csv` (real time).
-#[derive(Debug, Clone, Copy, Serialize)]
-struct FswTiming {
-    seq: u64,
-    release_jitter_ns: u64,
-    /// Sensor frame taken to command sent (ns); 0 when no frame was there.
-    compute_ns: u64,
-    /// The control law's share of it (`step`, ns): the rest is the command's publish.
-    step_ns: u64,
-    overrun: bool,
-    had_frame: bool,
-    /// The command left after its frame's due time (or could not be sent).
-    deadline_miss: bool,
 }
 
 /// Real time: the poll period of a wait for the sensor frame once its spin is over.
@@ -160,13 +140,13 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         ));
     }
     let lossless = lc.mode == Mode::Lockstep;
-    let mut rec = RecordSink::<FswRecord>::spawn(&out.join("fsw_record.csv"), 4096, lossless)
+    let mut rec = RecordSink::<FswRecord>::spawn(&out.join("fsw_record.rec"), 4096, lossless)
         .map_err(|e| format!("fsw: cannot record into {}: {e}", out.display()))?;
-    let mut health_rec = RecordSink::<Health>::spawn(&out.join("fsw_health.csv"), 256, lossless)
+    let mut health_rec = RecordSink::<Health>::spawn(&out.join("fsw_health.rec"), 256, lossless)
         .map_err(|e| format!("fsw: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
-            RecordSink::<FswTiming>::spawn(&out.join("fsw_timing.csv"), 4096, false)
+            RecordSink::<FswTiming>::spawn(&out.join("fsw_timing.rec"), 4096, false)
                 .map_err(|e| format!("fsw: cannot record timing: {e}"))?,
         ),
         Mode::Lockstep => None,

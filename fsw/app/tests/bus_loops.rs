@@ -196,6 +196,8 @@ fn fly(
     let fs = fsw.join().unwrap();
     drop(node);
     prefix.remove_files();
+    // The processes record binary messages; `zulu fly` makes the CSVs, as here.
+    zulu::record_csv::convert_run_records(&out).unwrap();
     (out, ps, fs)
 }
 
@@ -369,6 +371,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     fsw.join().unwrap();
     drop(node);
     prefix.remove_files();
+    zulu::record_csv::convert_run_records(&out).unwrap();
     let rec = Table::read(&out.join("fsw_record.csv")).unwrap();
     let last = rec.rows.last().unwrap();
     let get = |c: &str| last[rec.col(c).unwrap()] as u64;

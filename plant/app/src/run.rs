@@ -10,6 +10,7 @@ use zulu::proc::{
     PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
+use zulu::record_types::PlantTiming;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeId, NodeState, PlantTruth, SensorFrame};
 
@@ -41,17 +42,6 @@ pub struct PlantStats {
     /// Truth samples the ROS 2 monitor could not take (its queue was full).
     pub monitor_dropped: u64,
     pub rt: RtStatus,
-}
-
-/// One row of `plant_timing.csv` (real time).
-#[derive(Debug, Clone, Copy, Serialize)]
-struct PlantTiming {
-    seq: u64,
-    /// Sensor publish time after the frame's release (ns).
-    publish_late_ns: u64,
-    /// Sensor publish to receipt of the matching command (ns); -1: not back in time.
-    sensor_to_command_ns: i64,
-    deadline_miss: bool,
 }
 
 /// Real time: the poll period of a wait for the command once its spin is over.
@@ -131,17 +121,17 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     }
     let lossless = lc.mode == Mode::Lockstep;
     let mut truth_rec =
-        RecordSink::<PlantTruth>::spawn(&out.join("plant_truth.csv"), 4096, lossless)
+        RecordSink::<PlantTruth>::spawn(&out.join("plant_truth.rec"), 4096, lossless)
             .map_err(|e| format!("plant: cannot record into {}: {e}", out.display()))?;
     // Every other message the plant sends, for flight.mcap (one record file per topic).
     let mut sensor_rec =
-        RecordSink::<SensorFrame>::spawn(&out.join("plant_sensors.csv"), 4096, lossless)
+        RecordSink::<SensorFrame>::spawn(&out.join("plant_sensors.rec"), 4096, lossless)
             .map_err(|e| format!("plant: cannot record sensors: {e}"))?;
-    let mut health_rec = RecordSink::<Health>::spawn(&out.join("plant_health.csv"), 256, lossless)
+    let mut health_rec = RecordSink::<Health>::spawn(&out.join("plant_health.rec"), 256, lossless)
         .map_err(|e| format!("plant: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
-            RecordSink::<PlantTiming>::spawn(&out.join("plant_timing.csv"), 4096, false)
+            RecordSink::<PlantTiming>::spawn(&out.join("plant_timing.rec"), 4096, false)
                 .map_err(|e| format!("plant: cannot record timing: {e}"))?,
         ),
         Mode::Lockstep => None,

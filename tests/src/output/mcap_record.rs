@@ -260,14 +260,15 @@ mod tests {
         }
     }
 
-    /// Writes `n` rows of `msg` (seq 0..n) into `dir/file` as a process records them.
-    fn record<T: BusMessage + serde::Serialize + Send + 'static>(
+    /// Writes `n` rows of `msg` (seq 0..n) into `dir/<stem>.rec` as a process records them.
+    fn record<T: crate::record_file::RecordRow>(
         dir: &Path,
-        file: &str,
+        stem: &str,
         n: u64,
         msg: impl Fn(u64) -> T,
     ) {
-        let mut sink = crate::record::RecordSink::<T>::spawn(&dir.join(file), 16, true).unwrap();
+        let path = dir.join(format!("{stem}.rec"));
+        let mut sink = crate::record::RecordSink::<T>::spawn(&path, 16, true).unwrap();
         for k in 0..n {
             assert!(sink.push(msg(k)));
         }
@@ -288,50 +289,36 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
-        record(&dir, "plant_sensors.csv", 5, |k| SensorFrame {
+        record(&dir, "plant_sensors", 5, |k| SensorFrame {
             seq: k,
             stamp: stamp(k),
             ..Default::default()
         });
-        record(&dir, "plant_truth.csv", 5, |k| PlantTruth {
+        record(&dir, "plant_truth", 5, |k| PlantTruth {
             seq: k,
             stamp: stamp(k),
             ..Default::default()
         });
-        #[derive(Serialize)]
-        struct FswRow {
-            telemetry: FswTelemetry,
-            command: ActuatorCommand,
-        }
-        // Not a bus message itself: the FSW's record row pairs the two it sends each cycle.
-        {
-            let path = dir.join("fsw_record.csv");
-            let row = |k: u64| FswRow {
-                telemetry: FswTelemetry {
-                    seq: k,
-                    stamp: stamp(k),
-                    ..Default::default()
-                },
-                command: ActuatorCommand {
-                    seq: k,
-                    stamp: stamp(k),
-                    ..Default::default()
-                },
-            };
-            let mut text = crate::record_row::row_names(&row(0)).unwrap().join(",") + "\n";
-            for k in 0..5 {
-                crate::record_row::write_row(&row(k), &mut text).unwrap();
-                text.push('\n');
-            }
-            std::fs::write(path, text).unwrap();
-        }
-        for file in ["fsw_health.csv", "plant_health.csv"] {
-            record(&dir, file, 2, |k| Health {
+        record(&dir, "fsw_record", 5, |k| crate::record_types::FswRecord {
+            telemetry: FswTelemetry {
+                seq: k,
+                stamp: stamp(k),
+                ..Default::default()
+            },
+            command: ActuatorCommand {
+                seq: k,
+                stamp: stamp(k),
+                ..Default::default()
+            },
+        });
+        for stem in ["fsw_health", "plant_health"] {
+            record(&dir, stem, 2, |k| Health {
                 seq: k + 1,
                 stamp: stamp(5 * k),
                 ..Default::default()
             });
         }
+        crate::record_csv::convert_run_records(&dir).unwrap();
         let report = write_mcap(&dir).unwrap();
         assert_eq!(report.messages.len(), 6, "{report:?}");
         for t in Topic::BUS {

@@ -1,0 +1,360 @@
+//! On the ground, after the flight: every binary record file of a run (`*.rec`, written by
+//! the processes' recorder threads, `record_file.rs`) decoded into the CSV record file the
+//! rest of the launcher, the tests and the pytests read (`plant_truth.csv`, ...), one thread
+//! per file. The CSV text is `record_row::write_row`'s, row for row, with the header line
+//! `record_row::row_names` gives: the bytes the processes used to write themselves.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use zulu_msgs::{Health, PlantTruth, SensorFrame};
+
+use crate::record_file::{RecordFile, RecordRow};
+use crate::record_types::{FswRecord, FswTiming, PlantTiming};
+
+/// The extension of a binary record file.
+pub const RECORD_EXT: &str = "rec";
+
+/// One kind of record file of a run: `<stem>.rec` in flight, `<stem>.csv` on the ground.
+#[derive(Clone, Copy)]
+pub struct RecordKind {
+    pub stem: &'static str,
+    convert: fn(&Path, &Path) -> Result<Converted, String>,
+}
+
+impl RecordKind {
+    /// `dir/<stem>.rec`.
+    pub fn binary(&self, dir: &Path) -> PathBuf {
+        dir.join(format!("{}.{RECORD_EXT}", self.stem))
+    }
+    /// `dir/<stem>.csv`.
+    pub fn csv(&self, dir: &Path) -> PathBuf {
+        dir.join(format!("{}.csv", self.stem))
+    }
+}
+
+/// Every record file a process writes (the timing ones only in real time).
+pub const RECORDS: [RecordKind; 7] = [
+    RecordKind {
+        stem: "plant_truth",
+        convert: record_to_csv::<PlantTruth>,
+    },
+    RecordKind {
+        stem: "plant_sensors",
+        convert: record_to_csv::<SensorFrame>,
+    },
+    RecordKind {
+        stem: "plant_health",
+        convert: record_to_csv::<Health>,
+    },
+    RecordKind {
+        stem: "fsw_record",
+        convert: record_to_csv::<FswRecord>,
+    },
+    RecordKind {
+        stem: "fsw_health",
+        convert: record_to_csv::<Health>,
+    },
+    RecordKind {
+        stem: "fsw_timing",
+        convert: record_to_csv::<FswTiming>,
+    },
+    RecordKind {
+        stem: "plant_timing",
+        convert: record_to_csv::<PlantTiming>,
+    },
+];
+
+/// What one conversion did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Converted {
+    pub file: PathBuf,
+    pub rows: u64,
+    /// A partial last message (or row) was dropped: its process stopped mid-write.
+    pub dropped_partial: bool,
+}
+
+/// Decodes the record file `bin` (rows of `T`) and writes them to `csv` as CSV; errors name
+/// `bin`. A file of no rows gives an empty CSV (no header), as the recorder wrote before.
+pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
+    let file = RecordFile::read(bin)?;
+    let (rows, dropped_partial) = file
+        .decode_rows::<T>()
+        .map_err(|e| format!("{}: {e}", bin.display()))?;
+    let write_err = |e: std::io::Error| format!("{}: {e}", csv.display());
+    let mut out = BufWriter::with_capacity(1 << 20, std::fs::File::create(csv).map_err(write_err)?);
+    if let Some(first) = rows.first() {
+        let names = crate::record_row::row_names(first).map_err(|e| e.to_string())?;
+        writeln!(out, "{}", names.join(",")).map_err(write_err)?;
+    }
+    let mut line = String::with_capacity(4096);
+    for r in &rows {
+        line.clear();
+        crate::record_row::write_row(r, &mut line)
+            .map_err(|e| format!("{}: {e}", bin.display()))?;
+        line.push('\n');
+        out.write_all(line.as_bytes()).map_err(write_err)?;
+    }
+    out.flush().map_err(write_err)?;
+    Ok(Converted {
+        file: bin.to_path_buf(),
+        rows: rows.len() as u64,
+        dropped_partial,
+    })
+}
+
+/// Converts every record file present in `dir`, in parallel (one thread per file). Any
+/// failure is reported, file by file, and leaves that file's binary in place.
+pub fn convert_run_records(dir: &Path) -> Result<Vec<Converted>, String> {
+    let present: Vec<RecordKind> = RECORDS
+        .into_iter()
+        .filter(|k| k.binary(dir).is_file())
+        .collect();
+    let results: Vec<Result<Converted, String>> = std::thread::scope(|s| {
+        let jobs: Vec<_> = present
+            .iter()
+            .map(|k| {
+                let (bin, csv) = (k.binary(dir), k.csv(dir));
+                std::thread::Builder::new()
+                    .name(format!("csv {}", k.stem))
+                    .spawn_scoped(s, move || (k.convert)(&bin, &csv))
+            })
+            .collect();
+        jobs.into_iter()
+            .zip(&present)
+            .map(|(j, k)| match j {
+                Ok(h) => h
+                    .join()
+                    .unwrap_or_else(|_| Err(format!("{}: converter panicked", k.stem))),
+                // No thread to be had: convert on this one.
+                Err(_) => (k.convert)(&k.binary(dir), &k.csv(dir)),
+            })
+            .collect()
+    });
+    let (ok, failed): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
+    if failed.is_empty() {
+        Ok(ok.into_iter().map(Result::unwrap).collect())
+    } else {
+        let why: Vec<String> = failed.into_iter().filter_map(Result::err).collect();
+        Err(format!(
+            "record conversion failed (binary records kept): {}",
+            why.join("; ")
+        ))
+    }
+}
+
+/// Removes the binary record files of `dir` (after a successful conversion and
+/// `flight.mcap`: the CSVs and the mcap hold every value they held).
+pub fn remove_binary_records(dir: &Path) {
+    for k in RECORDS {
+        let _ = std::fs::remove_file(k.binary(dir));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::RecordSink;
+    use zulu_msgs::{ActuatorCommand, FswTelemetry, Time};
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("zulu_record_csv_{name}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    /// xorshift bit patterns over the whole f64 range (specials and subnormals included).
+    fn bits(x: &mut u64) -> f64 {
+        *x ^= *x << 13;
+        *x ^= *x >> 7;
+        *x ^= *x << 17;
+        f64::from_bits(*x)
+    }
+
+    /// What the recorder thread wrote before the binary records: the header line, then one
+    /// `write_row` line per message.
+    fn old_csv<T: serde::Serialize>(rows: &[T]) -> String {
+        let mut text = String::new();
+        if let Some(first) = rows.first() {
+            text = crate::record_row::row_names(first).unwrap().join(",") + "\n";
+        }
+        for r in rows {
+            crate::record_row::write_row(r, &mut text).unwrap();
+            text.push('\n');
+        }
+        text
+    }
+
+    fn record<T: RecordRow + Copy>(path: &Path, rows: &[T]) {
+        let mut sink = RecordSink::<T>::spawn(path, 8, true).unwrap();
+        rows.iter().for_each(|r| assert!(sink.push(*r)));
+        assert_eq!(sink.finish().unwrap(), rows.len() as u64);
+    }
+
+    /// Messages -> RecordSink -> binary file -> decode -> CSV gives, byte for byte, the text
+    /// the old `write_row` recorder wrote for the same messages: a single-message row with
+    /// random float bits, and the FSW's two-message row.
+    #[test]
+    fn round_trip_csv_is_byte_identical_to_write_row() {
+        let d = tmp("round_trip");
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let truth: Vec<PlantTruth> = (0..500)
+            .map(|k| {
+                let mut t = PlantTruth {
+                    seq: k,
+                    stamp: Time::from_secs_f64(k as f64 * 0.01),
+                    stage: (k % 3) as u8 + 1,
+                    ..Default::default()
+                };
+                t.alt_ft = bits(&mut x);
+                t.pos_eci_ft = [bits(&mut x), -0.0, f64::NAN];
+                t.quat_body_to_eci = [bits(&mut x), 1e-310, f64::INFINITY, 0.1 + 0.2];
+                t
+            })
+            .collect();
+        record(&d.join("plant_truth.rec"), &truth);
+        let fsw: Vec<FswRecord> = (0..300)
+            .map(|k| FswRecord {
+                telemetry: FswTelemetry {
+                    seq: k,
+                    stamp: Time::from_secs_f64(k as f64 * 0.01),
+                    alpha_est_rad: bits(&mut x),
+                    safe_mode: k % 7 == 0,
+                    ..Default::default()
+                },
+                command: ActuatorCommand {
+                    seq: k,
+                    gimbal_pitch_cmd_rad: [bits(&mut x), 0.5, -1e300],
+                    cutoff: k == 299,
+                    ..Default::default()
+                },
+            })
+            .collect();
+        record(&d.join("fsw_record.rec"), &fsw);
+        let timing: Vec<PlantTiming> = (0..50)
+            .map(|k| PlantTiming {
+                seq: k,
+                publish_late_ns: k * 1000,
+                sensor_to_command_ns: if k % 5 == 0 { -1 } else { k as i64 * 77 },
+                deadline_miss: k % 5 == 0,
+            })
+            .collect();
+        record(&d.join("plant_timing.rec"), &timing);
+        record::<Health>(&d.join("plant_health.rec"), &[]);
+
+        let done = convert_run_records(&d).unwrap();
+        assert_eq!(done.len(), 4, "{done:?}");
+        assert!(done.iter().all(|c| !c.dropped_partial));
+        let read = |f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+        assert!(
+            read("plant_truth.csv") == old_csv(&truth),
+            "plant_truth.csv differs"
+        );
+        assert!(
+            read("fsw_record.csv") == old_csv(&fsw),
+            "fsw_record.csv differs"
+        );
+        assert!(
+            read("plant_timing.csv") == old_csv(&timing),
+            "plant_timing.csv differs"
+        );
+        assert_eq!(
+            read("plant_health.csv"),
+            "",
+            "no rows: an empty file, as before"
+        );
+        assert!(read("fsw_record.csv").starts_with("telemetry.seq,telemetry.stamp.sec,"));
+        remove_binary_records(&d);
+        assert!(!d.join("plant_truth.rec").exists());
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A process killed mid-write: the partial last message is dropped (and said), the rows
+    /// before it are all there; a two-message row missing its second message is dropped too.
+    #[test]
+    fn truncated_record_drops_the_partial_last_message() {
+        let d = tmp("truncated");
+        let rows: Vec<PlantTruth> = (0..10)
+            .map(|k| PlantTruth {
+                seq: k,
+                alt_ft: k as f64 * 1.5,
+                ..Default::default()
+            })
+            .collect();
+        let bin = d.join("plant_truth.rec");
+        record(&bin, &rows);
+        let full = std::fs::read(&bin).unwrap();
+        let csv = d.join("plant_truth.csv");
+        for cut in [1, 5, 100] {
+            std::fs::write(&bin, &full[..full.len() - cut]).unwrap();
+            let c = record_to_csv::<PlantTruth>(&bin, &csv).unwrap();
+            assert_eq!((c.rows, c.dropped_partial), (9, true), "cut {cut}");
+            assert!(std::fs::read_to_string(&csv).unwrap() == old_csv(&rows[..9]));
+        }
+        let fsw: Vec<FswRecord> = (0..4)
+            .map(|k| FswRecord {
+                command: ActuatorCommand {
+                    seq: k,
+                    ..Default::default()
+                },
+                ..Default::default()
+            })
+            .collect();
+        let fbin = d.join("fsw_record.rec");
+        record(&fbin, &fsw);
+        let full = std::fs::read(&fbin).unwrap();
+        // The last row's command (4 + 4 + 88 bytes) cut off whole: its telemetry stays alone.
+        let cmd_len = 4 + crate::output::mcap_record::cdr_bytes(&fsw[3].command)
+            .unwrap()
+            .len();
+        std::fs::write(&fbin, &full[..full.len() - cmd_len]).unwrap();
+        let c = record_to_csv::<FswRecord>(&fbin, &d.join("fsw_record.csv")).unwrap();
+        assert_eq!((c.rows, c.dropped_partial), (3, true));
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A file of another row type, another format version, another layout, or no record at
+    /// all: a clear error naming the file; nothing converted from it.
+    #[test]
+    fn wrong_type_or_version_is_refused_naming_the_file() {
+        let d = tmp("wrong");
+        let bin = d.join("plant_truth.rec");
+        record::<Health>(&bin, &[Health::default()]);
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        assert!(
+            e.contains("plant_truth.rec")
+                && e.contains("zulu_msgs/msg/Health")
+                && e.contains("expected zulu_msgs/msg/PlantTruth"),
+            "{e}"
+        );
+        record::<PlantTruth>(&bin, &[PlantTruth::default()]);
+        let mut bytes = std::fs::read(&bin).unwrap();
+        bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
+        std::fs::write(&bin, &bytes).unwrap();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        assert!(
+            e.contains("plant_truth.rec") && e.contains("version 7") && e.contains("version 1"),
+            "{e}"
+        );
+        // The same type name with one column renamed: recorded by another build.
+        record::<PlantTruth>(&bin, &[PlantTruth::default()]);
+        let good = std::fs::read(&bin).unwrap();
+        let mut renamed = good.clone();
+        let at = good.windows(8).position(|w| w == b",alt_ft,").unwrap();
+        renamed[at..at + 8].copy_from_slice(b",alt_xx,");
+        std::fs::write(&bin, &renamed).unwrap();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        assert!(e.contains("another layout") && e.contains("alt_xx"), "{e}");
+        std::fs::write(&bin, b"seq,alt_ft\n1,2\n").unwrap();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        assert!(
+            e.contains("plant_truth.rec") && e.contains("not a Zulu record"),
+            "{e}"
+        );
+        // In a run directory: the failure names the file and keeps the binaries.
+        let e = convert_run_records(&d).unwrap_err();
+        assert!(e.contains("plant_truth.rec") && e.contains("kept"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}

@@ -1,0 +1,107 @@
+//! What the processes record, row type by row type: the bus messages they send, the FSW's
+//! cycle row (telemetry + command), and the real-time timing rows. Here, in the `zulu` crate,
+//! because the launcher decodes every record file after the flight (`record_csv.rs`); the
+//! serde field names are the CSV columns (`fsw_timing.csv`: `seq,release_jitter_ns,...`).
+
+use serde::{Deserialize, Serialize};
+use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame};
+
+use crate::record_file::{append_message, decode_message, RecordRow};
+
+/// One row of `fsw_record.csv`: what the FSW sent in one cycle. Recorded as two messages,
+/// the telemetry then the command, each as on the bus.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct FswRecord {
+    pub telemetry: FswTelemetry,
+    pub command: ActuatorCommand,
+}
+
+/// One row of `fsw_timing.csv` (real time).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct FswTiming {
+    pub seq: u64,
+    pub release_jitter_ns: u64,
+    /// Sensor frame taken to command sent (ns); 0 when no frame was there.
+    pub compute_ns: u64,
+    /// The control law's share of it (`step`, ns): the rest is the command's publish.
+    pub step_ns: u64,
+    pub overrun: bool,
+    pub had_frame: bool,
+    /// The command left after its frame's due time (or could not be sent).
+    pub deadline_miss: bool,
+}
+
+/// One row of `plant_timing.csv` (real time).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct PlantTiming {
+    pub seq: u64,
+    /// Sensor publish time after the frame's release (ns).
+    pub publish_late_ns: u64,
+    /// Sensor publish to receipt of the matching command (ns); -1: not back in time.
+    pub sensor_to_command_ns: i64,
+    pub deadline_miss: bool,
+}
+
+/// Row types recorded as one message of their own type.
+macro_rules! single_message_row {
+    ($($t:ty => $name:expr),* $(,)?) => {$(
+        impl RecordRow for $t {
+            const ROW_TYPE: &'static str = $name;
+            const PARTS: &'static [&'static str] = &[$name];
+            fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+                append_message(out, self)
+            }
+            fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+                decode_message(parts[0])
+            }
+        }
+    )*};
+}
+
+single_message_row!(
+    PlantTruth => "zulu_msgs/msg/PlantTruth",
+    SensorFrame => "zulu_msgs/msg/SensorFrame",
+    Health => "zulu_msgs/msg/Health",
+    FswTiming => "zulu/FswTiming",
+    PlantTiming => "zulu/PlantTiming",
+);
+
+impl RecordRow for FswRecord {
+    const ROW_TYPE: &'static str = "zulu/FswRecord";
+    const PARTS: &'static [&'static str] = &[
+        "zulu_msgs/msg/FswTelemetry",
+        "zulu_msgs/msg/ActuatorCommand",
+    ];
+    fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+        append_message(out, &self.telemetry)?;
+        append_message(out, &self.command)
+    }
+    fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+        Ok(Self {
+            telemetry: decode_message(parts[0]).map_err(|e| format!("telemetry: {e}"))?,
+            command: decode_message(parts[1]).map_err(|e| format!("command: {e}"))?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use zulu_bus::BusMessage;
+
+    /// The part names of the bus messages are their ROS 2 type names (what flight.mcap and
+    /// `ros2 topic list -t` call them).
+    #[test]
+    fn bus_parts_are_named_by_their_ros2_type() {
+        assert_eq!(PlantTruth::PARTS, [<PlantTruth as BusMessage>::ROS_TYPE]);
+        assert_eq!(SensorFrame::PARTS, [<SensorFrame as BusMessage>::ROS_TYPE]);
+        assert_eq!(Health::PARTS, [<Health as BusMessage>::ROS_TYPE]);
+        assert_eq!(
+            FswRecord::PARTS,
+            [
+                <FswTelemetry as BusMessage>::ROS_TYPE,
+                <ActuatorCommand as BusMessage>::ROS_TYPE
+            ]
+        );
+    }
+}
