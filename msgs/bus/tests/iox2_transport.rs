@@ -151,3 +151,105 @@ fn bad_prefixes_are_refused() {
     assert!(RunPrefix::new(&"x".repeat(49)).is_err());
     assert!(RunPrefix::new("zulu_run-1_").is_ok());
 }
+
+/// What one side of a flight opens at start-up, in its own order (the plant and the FSW open
+/// the same services in opposite orders, at the same moment). `start` is passed by both sides
+/// twice: before the first endpoint, and once both are connected.
+fn open_side(prefix: &RunPrefix, plant: bool, start: &std::sync::Barrier) -> Iox2Node {
+    let mut node = Iox2Node::open(prefix, if plant { "plant" } else { "fsw" }).unwrap();
+    start.wait();
+    if plant {
+        let cmd = node.subscriber::<ActuatorCommand>(Topic::ActuatorCommand);
+        let fsw_health = node.subscriber::<Health>(Topic::FswHealth);
+        let sensors = node.publisher::<SensorFrame>(Topic::SensorFrame);
+        let truth = node.publisher::<PlantTruth>(Topic::PlantTruth);
+        let health = node.publisher::<Health>(Topic::PlantHealth);
+        let sensors = sensors.expect("plant: sensor publisher");
+        let cmd = cmd.expect("plant: command subscriber");
+        let (_h, _t, _f) = (health.unwrap(), truth.unwrap(), fsw_health.unwrap());
+        let t0 = std::time::Instant::now();
+        while sensors.subscriber_count() == 0 || cmd.publisher_count() == 0 {
+            assert!(t0.elapsed().as_secs() < 5, "the FSW side never connected");
+            std::thread::yield_now();
+        }
+        // Both sides keep their endpoints until both have seen the other's.
+        start.wait();
+    } else {
+        let sensors = node.subscriber::<SensorFrame>(Topic::SensorFrame);
+        let plant_health = node.subscriber::<Health>(Topic::PlantHealth);
+        let cmd = node.publisher::<ActuatorCommand>(Topic::ActuatorCommand);
+        let tlm = node.publisher::<FswTelemetry>(Topic::FswTelemetry);
+        let health = node.publisher::<Health>(Topic::FswHealth);
+        let sensors = sensors.expect("fsw: sensor subscriber");
+        let cmd = cmd.expect("fsw: command publisher");
+        let (_h, _t, _p) = (health.unwrap(), tlm.unwrap(), plant_health.unwrap());
+        let t0 = std::time::Instant::now();
+        while sensors.publisher_count() == 0 || cmd.subscriber_count() == 0 {
+            assert!(t0.elapsed().as_secs() < 5, "the plant side never connected");
+            std::thread::yield_now();
+        }
+        start.wait();
+    }
+    node
+}
+
+#[test]
+fn two_sides_opening_the_same_services_at_the_same_moment_both_get_every_endpoint() {
+    // The start-up race of every flight, many times over: each round both sides open their
+    // five endpoints at once (a barrier), in opposite orders, on a fresh run. Every endpoint
+    // must be made (none refused because the peer was creating it) and the two sides connect.
+    for round in 0..20 {
+        let prefix = RunPrefix::unique();
+        let start = std::sync::Arc::new(std::sync::Barrier::new(2));
+        let sides: Vec<_> = [true, false]
+            .into_iter()
+            .map(|plant| {
+                let (prefix, start) = (prefix.clone(), start.clone());
+                std::thread::spawn(move || open_side(&prefix, plant, &start))
+            })
+            .collect();
+        let nodes: Vec<Iox2Node> = sides
+            .into_iter()
+            .map(|s| {
+                s.join()
+                    .unwrap_or_else(|_| panic!("round {round}: a side failed"))
+            })
+            .collect();
+        drop(nodes);
+        prefix.remove_files();
+        assert_eq!(prefix.files(), Vec::<std::path::PathBuf>::new());
+    }
+}
+
+#[test]
+fn a_runs_description_files_are_on_tmpfs_under_the_zulu_root() {
+    let prefix = RunPrefix::unique();
+    {
+        let mut a = Iox2Node::open(&prefix, "a").unwrap();
+        let _p = a.publisher::<Health>(Topic::FswHealth).unwrap();
+        let files = prefix.files();
+        let under_root = files
+            .iter()
+            .filter(|f| f.starts_with(zulu_bus::iox2::ROOT_DIR))
+            .count();
+        assert!(
+            under_root > 0,
+            "no node or service description under {}: {files:?}",
+            zulu_bus::iox2::ROOT_DIR
+        );
+        assert!(
+            files.iter().all(|f| f.starts_with("/dev/shm/")),
+            "a run file off tmpfs: {files:?}"
+        );
+        assert!(
+            !std::path::Path::new("/tmp/iceoryx2")
+                .read_dir()
+                .map(|d| d
+                    .flatten()
+                    .any(|e| e.path().to_string_lossy().contains(prefix.as_str())))
+                .unwrap_or(false),
+            "files of this run under iceoryx2's default root /tmp/iceoryx2"
+        );
+    }
+    prefix.remove_files();
+}

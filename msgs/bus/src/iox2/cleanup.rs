@@ -6,6 +6,12 @@ use iceoryx2::prelude::*;
 
 /// Where POSIX shared memory lives on Linux.
 const SHM_DIR: &str = "/dev/shm";
+/// iceoryx2's root directory (node and service description files): on tmpfs, not iceoryx2's
+/// default `/tmp/iceoryx2/`. iceoryx2 writes and `fsync`s a file for every node, service and
+/// port; on a disk-backed `/tmp` (ext4 on this VM) that cost 2-8 ms per endpoint and made the
+/// five endpoints of a process take 20-50 ms of start-up; on tmpfs the `fsync` is free
+/// (0.1-0.3 ms per endpoint). The files are as short-lived as the run, so nothing is lost.
+pub const ROOT_DIR: &str = "/dev/shm/zulu_iceoryx2/";
 /// Longest prefix accepted (iceoryx2 file names are limited; leave room for its suffixes).
 const MAX_PREFIX_LEN: usize = 48;
 
@@ -42,25 +48,28 @@ impl RunPrefix {
         &self.0
     }
 
-    /// The iceoryx2 configuration of this run: the default one with the run's prefix.
+    /// The iceoryx2 configuration of this run: the default one with the run's prefix and
+    /// [`ROOT_DIR`] as the root directory.
     pub fn iceoryx2_config(&self) -> Result<Config, String> {
         let mut config = Config::default();
+        let root = iceoryx2_bb_system_types::path::Path::new(ROOT_DIR.as_bytes())
+            .map_err(|e| format!("iceoryx2 root directory {ROOT_DIR}: {e:?}"))?;
+        config.global.set_root_path(&root);
         config.global.prefix = FileName::new(self.0.as_bytes())
             .map_err(|e| format!("iceoryx2 prefix '{}': {e:?}", self.0))?;
         Ok(config)
     }
 
     /// The iceoryx2 root directory (node and service descriptions).
-    fn root_dir() -> PathBuf {
-        let config = Config::default();
-        PathBuf::from(String::from_utf8_lossy(config.global.root_path().as_bytes()).into_owned())
+    fn root_dir() -> &'static Path {
+        Path::new(ROOT_DIR)
     }
 
     /// Deletes every file of this run in `/dev/shm` and under the iceoryx2 root directory.
     /// Call it once all processes of the run have exited; returns how many were removed.
     pub fn remove_files(&self) -> usize {
         let mut removed = remove_prefixed(Path::new(SHM_DIR), &self.0, false);
-        removed += remove_prefixed(&Self::root_dir(), &self.0, true);
+        removed += remove_prefixed(Self::root_dir(), &self.0, true);
         removed
     }
 
@@ -68,7 +77,7 @@ impl RunPrefix {
     pub fn files(&self) -> Vec<PathBuf> {
         let mut out = Vec::new();
         collect_prefixed(Path::new(SHM_DIR), &self.0, false, &mut out);
-        collect_prefixed(&Self::root_dir(), &self.0, true, &mut out);
+        collect_prefixed(Self::root_dir(), &self.0, true, &mut out);
         out
     }
 }

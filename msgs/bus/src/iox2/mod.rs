@@ -13,13 +13,19 @@
 //! * [`MAX_PUBLISHERS`] per service (iceoryx2's default is 2): a restarted peer connects while
 //!   the dead one's port is not yet reclaimed, and a test may add a fault-injecting publisher.
 //!
+//! Start-up: iceoryx2 keeps its node and service descriptions under [`ROOT_DIR`] (tmpfs, not
+//! its default `/tmp/iceoryx2/`), and the peers' simultaneous opening of the same services
+//! never waits on iceoryx2's 25 ms retry tick (`service_open`): both measured in a flight's
+//! start-up, 20-200 ms before, 0.1-0.3 ms per endpoint after.
+//!
 //! A sample sent before the subscriber connects is lost; use
 //! [`crate::Publisher::subscriber_count`] as a start-up handshake.
 
 mod cleanup;
 mod endpoint;
+mod service_open;
 
-pub use cleanup::RunPrefix;
+pub use cleanup::{RunPrefix, ROOT_DIR};
 use endpoint::PubSubFactory;
 pub use endpoint::{Iox2Publisher, Iox2Subscriber};
 
@@ -100,17 +106,25 @@ impl Iox2Node {
         };
         let name = ServiceName::new(&format!("zulu/{}", topic.name()))
             .map_err(|e| err(format!("service name: {e:?}")))?;
-        self.node
-            .service_builder(&name)
-            .publish_subscribe::<M>()
-            .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-            .history_size(0)
-            .enable_safe_overflow(true)
-            .max_publishers(MAX_PUBLISHERS)
-            .max_subscribers(MAX_SUBSCRIBERS)
-            .max_nodes(MAX_NODES)
-            .open_or_create()
-            .map_err(|e| err(format!("{e:?}")))
+        let builder = || {
+            self.node
+                .service_builder(&name)
+                .publish_subscribe::<M>()
+                .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+                .history_size(0)
+                .enable_safe_overflow(true)
+                .max_publishers(MAX_PUBLISHERS)
+                .max_subscribers(MAX_SUBSCRIBERS)
+                .max_nodes(MAX_NODES)
+        };
+        service_open::open_or_create(
+            &name,
+            self.node.config(),
+            || builder().open(),
+            || builder().create(),
+            || builder().open_or_create(),
+        )
+        .map_err(|e| err(format!("{e:?}")))
     }
 }
 
