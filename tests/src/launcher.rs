@@ -257,9 +257,13 @@ pub fn fly<F: FswSection, P: Section>(
             .unwrap_or(serde_json::Value::Null)
     };
     let (plant_stats, fsw_stats) = (read_json("plant_stats.json"), read_json("fsw_stats.json"));
+    // flight.mcap needs only the binary record files (their messages are the ROS 2 bytes):
+    // written on its own thread from here on, beside the CSV conversion, the merge, the
+    // summary and the plots.
+    let mcap = crate::output::McapJob::start(&out);
     // The processes recorded binary CDR messages: their CSV record files are made here, one
     // thread per file, before anything reads them.
-    match crate::record_csv::convert_run_records(&out) {
+    let converted = match crate::record_csv::convert_run_records(&out) {
         Ok(done) => {
             for c in done.iter().filter(|c| c.dropped_partial) {
                 eprintln!(
@@ -267,14 +271,13 @@ pub fn fly<F: FswSection, P: Section>(
                     c.file.display()
                 );
             }
-            // The CSVs hold every value bit for bit: the binaries are redundant now.
-            crate::record_csv::remove_binary_records(&out);
+            true
         }
-        Err(e) => problems.push(e),
-    }
-    // flight.mcap needs only the record files: written on its own thread from here on,
-    // beside the merge, the summary and the plots.
-    let mcap = crate::output::McapJob::start(&out);
+        Err(e) => {
+            problems.push(e);
+            false
+        }
+    };
     let facts = match merge_flight(&out) {
         Ok(f) => f,
         Err(e) => {
@@ -358,8 +361,12 @@ pub fn fly<F: FswSection, P: Section>(
     )
     .map_err(|e| FlyError::Flight(format!("cannot write summary.json: {e}")))?;
     // flight.mcap, plots/*.png, envelope.md from the records just merged (tests/src/output).
-    if let Err(e) = crate::output::finish_run_outputs(&out, mcap) {
-        problems.push(format!("run outputs: {e}"));
+    match crate::output::finish_run_outputs(&out, mcap) {
+        // The CSVs hold every recorded value bit for bit and flight.mcap every bus message:
+        // the binary records are redundant now (kept when anything made from them failed).
+        Ok(_) if converted => crate::record_csv::remove_binary_records(&out),
+        Ok(_) => {}
+        Err(e) => problems.push(format!("run outputs: {e}")),
     }
     if !problems.is_empty() {
         return Err(FlyError::Flight(format!(

@@ -8,8 +8,10 @@
 //!   the wire for the same struct;
 //! * log time = publish time = the message's simulation stamp (ns since release).
 //!
-//! The messages come from the processes' record files (one row per message sent, see
-//! `record.rs`), turned back into the structs bit-exactly by [`super::unflatten`].
+//! The messages come from the processes' binary record files (`*.rec`, `record_file.rs`):
+//! each recorded message already is the ROS 2 serialized message (CDR_LE header + CDR), so
+//! its bytes go into the mcap as they are; only its `stamp` and `seq` are decoded, for the
+//! log time and the sequence.
 
 use std::collections::BTreeMap;
 use std::io::BufWriter;
@@ -21,7 +23,7 @@ use zulu_msgs::{
     ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
 };
 
-use super::unflatten::Unflattener;
+use crate::record_file::{decode_message, RecordFile};
 
 /// The ros2msg dependency block every Zulu message needs (each has a `stamp`).
 pub const TIME_DEPENDENCY: &str = "\n================================================================================\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec";
@@ -44,16 +46,13 @@ pub fn ros2msg_schema<T: BusMessage>() -> String {
     format!("{}{TIME_DEPENDENCY}", msg_definition::<T>().trim_end())
 }
 
-/// CDR_LE encapsulation header (RTPS RepresentationIdentifier 0x0001, options 0).
-pub const CDR_LE_HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
+pub use crate::record_file::CDR_LE_HEADER;
 
-/// `msg` as a ROS 2 serialized message: CDR_LE header, then little-endian CDR.
+/// `msg` as a ROS 2 serialized message: CDR_LE header, then little-endian CDR (the bytes a
+/// record file holds per message).
 pub fn cdr_bytes<T: Serialize>(msg: &T) -> Result<Vec<u8>, String> {
-    let body =
-        cdr_encoding::to_vec::<T, byteorder::LittleEndian>(msg).map_err(|e| e.to_string())?;
-    let mut out = Vec::with_capacity(4 + body.len());
-    out.extend_from_slice(&CDR_LE_HEADER);
-    out.extend_from_slice(&body);
+    let mut out = Vec::new();
+    crate::record_file::append_cdr(&mut out, msg)?;
     Ok(out)
 }
 
@@ -62,12 +61,13 @@ pub fn ros_topic(topic: Topic) -> String {
     format!("/zulu/{}", topic.name())
 }
 
-/// Where a topic's messages are recorded: file in the run directory and column prefix.
+/// Where a topic's messages are recorded: the record file `<stem>.rec` in the run directory
+/// and the part of its rows that is this topic's message.
 #[derive(Debug, Clone, Copy)]
 pub struct RecordSource {
     pub topic: Topic,
-    pub file: &'static str,
-    pub prefix: &'static str,
+    pub stem: &'static str,
+    pub part: usize,
 }
 
 /// Every bus topic ([`Topic::BUS`]) and the record that holds it (the processes record each
@@ -78,38 +78,38 @@ pub struct RecordSource {
 pub const SOURCES: [RecordSource; 6] = [
     RecordSource {
         topic: Topic::SensorFrame,
-        file: "plant_sensors.csv",
-        prefix: "",
+        stem: "plant_sensors",
+        part: 0,
     },
     RecordSource {
         topic: Topic::ActuatorCommand,
-        file: "fsw_record.csv",
-        prefix: "command.",
+        stem: "fsw_record",
+        part: 1,
     },
     RecordSource {
         topic: Topic::FswTelemetry,
-        file: "fsw_record.csv",
-        prefix: "telemetry.",
+        stem: "fsw_record",
+        part: 0,
     },
     RecordSource {
         topic: Topic::PlantTruth,
-        file: "plant_truth.csv",
-        prefix: "",
+        stem: "plant_truth",
+        part: 0,
     },
     RecordSource {
         topic: Topic::FswHealth,
-        file: "fsw_health.csv",
-        prefix: "",
+        stem: "fsw_health",
+        part: 0,
     },
     RecordSource {
         topic: Topic::PlantHealth,
-        file: "plant_health.csv",
-        prefix: "",
+        stem: "plant_health",
+        part: 0,
     },
 ];
 
-/// One encoded message: (log time ns, sequence, CDR bytes with the encapsulation header).
-type Encoded = (u64, u32, Vec<u8>);
+/// One recorded message: (log time ns, sequence, its serialized bytes in the record file).
+type Recorded<'a> = (u64, u32, &'a [u8]);
 
 /// What [`write_mcap`] wrote.
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -119,66 +119,59 @@ pub struct McapReport {
     pub bytes: u64,
 }
 
-struct Pending {
+struct Pending<'a> {
     log_time: u64,
     order: u32,
     channel: u16,
     sequence: u32,
-    data: Vec<u8>,
+    data: &'a [u8],
 }
 
-/// Messages of type `T` from `file` (under `prefix`), as (stamp, seq, CDR bytes).
-fn read_source<T: BusMessage>(
-    text: &str,
-    prefix: &str,
+/// Part `part` of every complete row of `file`, as messages of type `T`: (stamp, seq, bytes).
+fn part_messages<'a, T: BusMessage>(
+    file: &'a RecordFile,
+    part: usize,
     stamp_seq: fn(&T) -> (Time, u64),
-) -> Result<Vec<Encoded>, String> {
-    let complete = match text.rfind('\n') {
-        Some(i) => &text[..=i],
-        None => "",
-    };
-    let mut lines = complete.lines();
-    let Some(header) = lines.next() else {
-        return Ok(Vec::new());
-    };
-    let names: Vec<String> = header.split(',').map(str::to_string).collect();
-    let u = Unflattener::<T>::new(&names, prefix)?;
-    let mut out = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        let m = u
-            .message(&cells)
-            .map_err(|e| format!("line {}: {e}", i + 2))?;
-        let (stamp, seq) = stamp_seq(&m);
-        out.push((stamp.as_nanos().max(0) as u64, seq as u32, cdr_bytes(&m)?));
+) -> Result<Vec<Recorded<'a>>, String> {
+    match file.header.parts.get(part) {
+        Some(p) if p == T::ROS_TYPE => {}
+        other => {
+            return Err(format!(
+                "part {part} of its rows is {}, expected {}",
+                other.map_or("missing", String::as_str),
+                T::ROS_TYPE
+            ))
+        }
     }
-    Ok(out)
+    let (msgs, _) = file.row_messages();
+    let k = file.header.parts.len();
+    msgs.iter()
+        .skip(part)
+        .step_by(k)
+        .enumerate()
+        .map(|(i, &data)| {
+            let m: T = decode_message(data).map_err(|e| format!("row {i}: {e}"))?;
+            let (stamp, seq) = stamp_seq(&m);
+            Ok((stamp.as_nanos().max(0) as u64, seq as u32, data))
+        })
+        .collect()
 }
 
-fn source_messages(dir: &Path, src: &RecordSource) -> Result<Vec<Encoded>, String> {
-    let path = dir.join(src.file);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        format!(
-            "no record of {} ({}): {e}",
-            ros_topic(src.topic),
-            path.display()
-        )
-    })?;
+fn source_messages<'a>(
+    file: &'a RecordFile,
+    src: &RecordSource,
+) -> Result<Vec<Recorded<'a>>, String> {
+    let p = src.part;
     match src.topic {
-        Topic::SensorFrame => read_source::<SensorFrame>(&text, src.prefix, |m| (m.stamp, m.seq)),
-        Topic::ActuatorCommand => {
-            read_source::<ActuatorCommand>(&text, src.prefix, |m| (m.stamp, m.seq))
-        }
-        Topic::FswTelemetry => read_source::<FswTelemetry>(&text, src.prefix, |m| (m.stamp, m.seq)),
-        Topic::PlantTruth => read_source::<PlantTruth>(&text, src.prefix, |m| (m.stamp, m.seq)),
+        Topic::SensorFrame => part_messages::<SensorFrame>(file, p, |m| (m.stamp, m.seq)),
+        Topic::ActuatorCommand => part_messages::<ActuatorCommand>(file, p, |m| (m.stamp, m.seq)),
+        Topic::FswTelemetry => part_messages::<FswTelemetry>(file, p, |m| (m.stamp, m.seq)),
+        Topic::PlantTruth => part_messages::<PlantTruth>(file, p, |m| (m.stamp, m.seq)),
         Topic::FswHealth | Topic::PlantHealth => {
-            read_source::<Health>(&text, src.prefix, |m| (m.stamp, m.seq))
+            part_messages::<Health>(file, p, |m| (m.stamp, m.seq))
         }
-        Topic::GroundCommand => {
-            read_source::<GroundCommand>(&text, src.prefix, |m| (m.stamp, m.seq))
-        }
+        Topic::GroundCommand => part_messages::<GroundCommand>(file, p, |m| (m.stamp, m.seq)),
     }
-    .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn schema_of(topic: Topic) -> (&'static str, String) {
@@ -195,8 +188,17 @@ fn schema_of(topic: Topic) -> (&'static str, String) {
     }
 }
 
-/// Writes `dir/flight.mcap` from the record files in `dir`.
+/// Writes `dir/flight.mcap` from the binary record files in `dir` (each read once).
 pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
+    let rec_path = |stem: &str| dir.join(format!("{stem}.{}", crate::record_csv::RECORD_EXT));
+    let mut files: BTreeMap<&str, RecordFile> = BTreeMap::new();
+    for src in &SOURCES {
+        if !files.contains_key(src.stem) {
+            let file = RecordFile::read(&rec_path(src.stem))
+                .map_err(|e| format!("no record of {}: {e}", ros_topic(src.topic)))?;
+            files.insert(src.stem, file);
+        }
+    }
     let path = dir.join("flight.mcap");
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mcap_err = |e: mcap::McapError| format!("{}: {e}", path.display());
@@ -209,7 +211,8 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
     let mut pending: Vec<Pending> = Vec::new();
     for (order, src) in SOURCES.iter().enumerate() {
         let topic = ros_topic(src.topic);
-        let msgs = source_messages(dir, src)?;
+        let msgs = source_messages(&files[src.stem], src)
+            .map_err(|e| format!("{}: {topic}: {e}", rec_path(src.stem).display()))?;
         let (type_name, schema) = schema_of(src.topic);
         let schema_id = w
             .add_schema(type_name, "ros2msg", schema.as_bytes())
@@ -235,7 +238,7 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
             log_time: p.log_time,
             publish_time: p.log_time,
         };
-        w.write_to_known_channel(&header, &p.data)
+        w.write_to_known_channel(&header, p.data)
             .map_err(mcap_err)?;
     }
     w.finish().map_err(mcap_err)?;
@@ -318,7 +321,6 @@ mod tests {
                 ..Default::default()
             });
         }
-        crate::record_csv::convert_run_records(&dir).unwrap();
         let report = write_mcap(&dir).unwrap();
         assert_eq!(report.messages.len(), 6, "{report:?}");
         for t in Topic::BUS {
@@ -329,12 +331,99 @@ mod tests {
             };
             assert_eq!(report.messages[&ros_topic(t)], want, "{t:?}");
         }
-        std::fs::remove_file(dir.join("plant_health.csv")).unwrap();
+        std::fs::remove_file(dir.join("plant_health.rec")).unwrap();
         let err = write_mcap(&dir).unwrap_err();
         assert!(
-            err.contains("/zulu/plant/health") && err.contains("plant_health.csv"),
+            err.contains("/zulu/plant/health") && err.contains("plant_health.rec"),
             "{err}"
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The mcap's messages are the recorded ones as a ROS 2 subscriber receives them: each
+    /// message's bytes equal `cdr_bytes` of the message pushed into the recorder (what the
+    /// writer encoded itself before), the FSW's two-message rows split onto their two
+    /// channels, log time = stamp, sequence = seq, written in log-time order.
+    #[test]
+    fn messages_are_the_recorded_cdr_bytes_in_time_order() {
+        let dir = std::env::temp_dir().join(format!("zulu_mcap_bytes_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        // Stamps out of file order across topics: the writer must sort them.
+        let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
+        let truth = |k: u64| PlantTruth {
+            seq: k,
+            stamp: stamp(k),
+            alt_ft: 1000.0 + k as f64 * 0.1,
+            quat_body_to_eci: [1.0, 1e-300, f64::NAN, -0.0],
+            ..Default::default()
+        };
+        let fsw = |k: u64| crate::record_types::FswRecord {
+            telemetry: FswTelemetry {
+                seq: k,
+                stamp: stamp(k),
+                alpha_est_rad: k as f64 * 1e-3,
+                ..Default::default()
+            },
+            command: ActuatorCommand {
+                seq: k,
+                stamp: stamp(k),
+                gimbal_pitch_cmd_rad: [k as f64 * -1e-4, 0.5, 0.25],
+                cutoff: k == 6,
+                ..Default::default()
+            },
+        };
+        let health = |k: u64| Health {
+            seq: k + 1,
+            stamp: stamp(3 * k),
+            state: 1,
+            ..Default::default()
+        };
+        record(&dir, "plant_truth", 7, truth);
+        record(&dir, "fsw_record", 7, fsw);
+        record(&dir, "plant_sensors", 7, |k| SensorFrame {
+            seq: k,
+            stamp: stamp(k),
+            ..Default::default()
+        });
+        record(&dir, "plant_health", 3, health);
+        record(&dir, "fsw_health", 3, health);
+        write_mcap(&dir).unwrap();
+        let bytes = std::fs::read(dir.join("flight.mcap")).unwrap();
+        let mut last_time = 0;
+        let mut seen = 0;
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            assert!(m.log_time >= last_time, "log-time order");
+            last_time = m.log_time;
+            assert_eq!(m.publish_time, m.log_time);
+            let k = m.sequence as u64;
+            let want = match m.channel.topic.as_str() {
+                "/zulu/plant_truth" => cdr_bytes(&truth(k)),
+                "/zulu/fsw_telemetry" => cdr_bytes(&fsw(k).telemetry),
+                "/zulu/actuator_command" => cdr_bytes(&fsw(k).command),
+                "/zulu/plant/health" | "/zulu/fsw/health" => cdr_bytes(&health(k - 1)),
+                "/zulu/sensor_frame" => {
+                    seen += 1;
+                    continue;
+                }
+                t => panic!("unexpected channel {t}"),
+            }
+            .unwrap();
+            assert!(
+                m.data.as_ref() == want.as_slice(),
+                "{} seq {k}",
+                m.channel.topic
+            );
+            let stamp_ns = if m.channel.topic.ends_with("health") {
+                stamp(3 * (k - 1))
+            } else {
+                stamp(k)
+            };
+            assert_eq!(m.log_time, stamp_ns.as_nanos() as u64);
+            seen += 1;
+        }
+        assert_eq!(seen, 7 * 4 + 3 * 2);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -9,7 +9,6 @@ pub mod flight_table;
 pub mod golden;
 pub mod mcap_record;
 pub mod plots;
-pub mod unflatten;
 
 use std::path::Path;
 
@@ -21,8 +20,8 @@ pub struct OutputReport {
     pub envelope_failures: Vec<String>,
 }
 
-/// `flight.mcap` being written on a thread of its own: it needs only the processes' record
-/// files, so it runs beside the merge, the summary and the plots (the launcher starts it as
+/// `flight.mcap` being written on a thread of its own: it needs only the processes' binary
+/// record files, so it runs beside the CSV conversion, the merge, the summary and the plots (the launcher starts it as
 /// soon as the processes have exited; on two cores the outputs take about half the time).
 /// Dropping it waits for the file.
 pub struct McapJob(Option<McapState>);
@@ -36,7 +35,7 @@ enum McapState {
 }
 
 impl McapJob {
-    /// Starts writing `dir/flight.mcap` from the record files in `dir`.
+    /// Starts writing `dir/flight.mcap` from the binary record files (`*.rec`) in `dir`.
     pub fn start(dir: &Path) -> Self {
         let _ = std::fs::remove_file(dir.join("flight.mcap"));
         let owned = dir.to_path_buf();
@@ -70,7 +69,8 @@ impl Drop for McapJob {
 }
 
 /// Writes `flight.mcap`, `plots/*.png` and `envelope.md` into the run directory `dir`, from
-/// the record files, `flight.csv` and `summary.json` already there. The envelope is reported,
+/// the binary record files (`*.rec`; `zulu fly` deletes them once its outputs are written),
+/// the CSV record files, `flight.csv` and `summary.json` already there. The envelope is reported,
 /// not enforced (dispersed or short runs are not expected to meet it).
 pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
     finish_run_outputs(dir, McapJob::start(dir))
