@@ -127,6 +127,10 @@ fn out_of_range_values_say_what_is_allowed() {
         &["cores.fsw_core", "64"],
     );
     has(
+        &refuse("[cores]\nlockstep_nice = -21\n", &[]),
+        &["cores.lockstep_nice", "-21", "-20 ..= 19"],
+    );
+    has(
         &refuse("[ros2]\ndomain_id = 300\n", &[]),
         &["ros2.domain_id", "232"],
     );

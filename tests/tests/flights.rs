@@ -66,6 +66,35 @@ fn lockstep_flight_is_deterministic_byte_for_byte() {
 }
 
 #[test]
+fn lockstep_processes_run_at_the_configured_nice_value() {
+    // `[cores] lockstep_nice` (default -10) for both processes, recorded in their stats; 0
+    // leaves the nice they were started with. Without CAP_SYS_NICE the processes say so and
+    // fly at the inherited nice.
+    // SAFETY: plain getpriority(2) of this thread.
+    let inherited = unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) };
+    for (set, wanted) in [
+        ("cores.lockstep_nice=-10", -10),
+        ("cores.lockstep_nice=0", inherited),
+    ] {
+        let d = out_dir("nice");
+        let o = fly("nominal_iox2.toml", &d, &["run.duration_s=0.5", set]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let refused = stderr(&o).contains("not permitted");
+        let s = summary(&d);
+        for who in ["plant", "fsw"] {
+            let nice = s["run"][who]["rt"]["nice"].as_i64().unwrap();
+            let expect = if refused { inherited } else { wanted };
+            assert_eq!(
+                nice, expect as i64,
+                "{who} with {set}: {}",
+                s["run"][who]["rt"]
+            );
+        }
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
 fn parallel_runs_do_not_interfere() {
     let dirs: Vec<PathBuf> = (0..3).map(|i| out_dir(&format!("par{i}"))).collect();
     let children: Vec<_> = dirs

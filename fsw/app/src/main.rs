@@ -3,8 +3,10 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use zulu::config::{Transport, ZuluConfig};
-use zulu::proc::{install_stop_handler, ros2_node_config, LoopConfig, ProcArgs, Role, Ros2Side};
+use zulu::config::{Mode, Transport, ZuluConfig};
+use zulu::proc::{
+    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
+};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::{BusNode, Topic};
@@ -48,6 +50,12 @@ impl FlightComputer for Fsw {
 fn run(args: &ProcArgs) -> Result<(), String> {
     let cfg = ZuluConfig::load(&args.config, &[]).map_err(|e| e.to_string())?;
     let lc = LoopConfig::new(&cfg, Role::Fsw, args.epoch_ns);
+    // Before any thread starts (they inherit it): loading, the bus, the recorders.
+    if cfg.run.mode == Mode::Lockstep {
+        if let Err(w) = set_lockstep_nice(cfg.cores.lockstep_nice) {
+            zulu::proc::say(&format!("fsw: warning: {w}"));
+        }
+    }
     let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
     let fc = Fsw(FlightSoftware::new(params, cfg.fsw.clone()).map_err(|e| e.to_string())?);
     match cfg.run.transport {

@@ -5,9 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until, sleep_until_ns,
-    stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats,
-    PeerWatch, RtStatus,
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
+    sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
+    PeerStats, PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 pub use zulu::record_types::FswRecord;
@@ -111,6 +111,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     } else {
         stats.rt.sched_policy = "SCHED_OTHER";
     }
+    stats.rt.nice = current_nice();
     for w in &stats.rt.warnings {
         log.say(format!("fsw: warning: {w}"));
     }
@@ -130,7 +131,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut health_pub = node.publisher::<Health>(Topic::FswHealth).map_err(bus)?;
 
     let deadline = monotonic_ns() + lc.connect_timeout_ns;
-    let connected = poll_until(deadline, || {
+    let connected = handshake(deadline, || {
         (commands.subscriber_count() > 0 && sensors.publisher_count() > 0).then_some(())
     });
     if connected.is_none() {
@@ -178,12 +179,16 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
             Mode::Lockstep => {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
-                let w = poll_until(deadline, || match sensors.try_recv() {
-                    Ok(Some(f)) => Some(Wake::Frame(f)),
-                    Ok(None) => plant_finished(&mut plant_health).then_some(Wake::PlantFinished),
-                    Err(e) => {
-                        bus_err = Some(e.to_string());
-                        Some(Wake::PlantFinished)
+                let w = poll_until(deadline, lc.loops_may_share_cpu, || {
+                    match sensors.try_recv() {
+                        Ok(Some(f)) => Some(Wake::Frame(f)),
+                        Ok(None) => {
+                            plant_finished(&mut plant_health).then_some(Wake::PlantFinished)
+                        }
+                        Err(e) => {
+                            bus_err = Some(e.to_string());
+                            Some(Wake::PlantFinished)
+                        }
                     }
                 });
                 if let Some(e) = bus_err {

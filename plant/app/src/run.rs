@@ -5,9 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until, sleep_until_ns,
-    stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent, PeerStats,
-    PeerWatch, RtStatus,
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
+    sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
+    PeerStats, PeerWatch, RtStatus,
 };
 use zulu::record::RecordSink;
 use zulu::record_types::PlantTiming;
@@ -94,6 +94,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     } else {
         stats.rt.sched_policy = "SCHED_OTHER";
     }
+    stats.rt.nice = current_nice();
     for w in &stats.rt.warnings {
         log.say(format!("plant: warning: {w}"));
     }
@@ -110,7 +111,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     };
     // Start-up handshake: a frame sent before the FSW subscribes would be lost.
     let deadline = monotonic_ns() + lc.connect_timeout_ns;
-    let connected = poll_until(deadline, || {
+    let connected = handshake(deadline, || {
         (ep.sensors.subscriber_count() > 0 && ep.commands.publisher_count() > 0).then_some(())
     });
     if connected.is_none() {
@@ -202,7 +203,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) = poll_until(deadline, || take(&mut stats)) {
+                if let Some(c) = poll_until(deadline, lc.loops_may_share_cpu, || take(&mut stats)) {
                     break Some(c);
                 }
                 if stop_requested() || bus_err.borrow().is_some() {
@@ -356,7 +357,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     }
     stats.health_records_dropped = health_rec.dropped();
     let deadline = monotonic_ns() + 1_000_000_000;
-    let _ = poll_until(deadline, || match ep.fsw_health.try_recv() {
+    let _ = handshake(deadline, || match ep.fsw_health.try_recv() {
         Ok(Some(h)) if h.state == NodeState::Finished as u8 => Some(()),
         Ok(_) => None,
         Err(_) => Some(()),

@@ -332,6 +332,10 @@ pub struct CoresConfig {
     pub fifo_priority: i32,
     /// Real-time mode: lock the FSW's memory (mlockall) so no page fault hits the loop.
     pub mlockall: bool,
+    /// Lockstep mode: the nice value of both processes (every thread). The two loops
+    /// busy-poll and advance only while both are on a CPU; other processes of the same
+    /// weight (builds) take time slices of milliseconds from them.
+    pub lockstep_nice: i32,
 }
 
 impl Default for CoresConfig {
@@ -342,6 +346,7 @@ impl Default for CoresConfig {
             sched_fifo: true,
             fifo_priority: 80,
             mlockall: true,
+            lockstep_nice: -10,
         }
     }
 }
@@ -371,6 +376,13 @@ impl CoresConfig {
             1.0,
             99.0,
             "",
+        )?;
+        in_range(
+            "cores.lockstep_nice",
+            self.lockstep_nice as f64,
+            -20.0,
+            19.0,
+            "(nice value; 0: as started)",
         )?;
         Ok(())
     }

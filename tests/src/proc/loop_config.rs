@@ -1,6 +1,6 @@
 //! The part of a launch config a process loop needs, in the units the loop works in.
 
-use crate::config::{FswSection, LaunchConfig, Mode, Section};
+use crate::config::{CoresConfig, FswSection, LaunchConfig, Mode, Section};
 
 /// Which process a loop config is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,6 +40,9 @@ pub struct LoopConfig {
     /// How long a real-time wait for the peer busy-spins before it naps between polls (ns).
     pub poll_spin_ns: u64,
     pub core: i32,
+    /// The plant's and the FSW's loops may run on one CPU: a lockstep wait then yields now
+    /// and then, or the peer would get the CPU only when the scheduler preempts the waiter.
+    pub loops_may_share_cpu: bool,
     pub sched_fifo: bool,
     pub fifo_priority: i32,
     pub mlockall: bool,
@@ -86,6 +89,10 @@ impl LoopConfig {
                 Role::Fsw => cfg.cores.fsw_core,
                 Role::Plant => cfg.cores.plant_core,
             },
+            loops_may_share_cpu: loops_may_share_cpu(
+                &cfg.cores,
+                std::thread::available_parallelism().map_or(1, |n| n.get()),
+            ),
             sched_fifo: cfg.cores.sched_fifo,
             fifo_priority: cfg.cores.fifo_priority,
             mlockall: cfg.cores.mlockall,
@@ -95,6 +102,12 @@ impl LoopConfig {
             bus_monitoring: cfg.run.transport != crate::config::Transport::Ros2,
         }
     }
+}
+
+/// Whether the two loops may end up on one CPU: one CPU only, or both pinned to the same one.
+/// Unpinned loops on two or more CPUs are spread by the scheduler's load balancing.
+pub fn loops_may_share_cpu(cores: &CoresConfig, cpus: usize) -> bool {
+    cpus < 2 || (cores.fsw_core >= 0 && cores.fsw_core == cores.plant_core)
 }
 
 impl LoopConfig {
@@ -115,5 +128,25 @@ impl LoopConfig {
     /// The FSW's release for frame `seq`: [`Self::fsw_lead_ns`] before the plant's.
     pub fn fsw_release_ns(&self, seq: u64) -> u64 {
         self.frame_release_ns(seq).saturating_sub(self.fsw_lead_ns)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_loops_share_a_cpu_only_on_one_cpu_or_when_pinned_together() {
+        let cores = |fsw_core, plant_core| CoresConfig {
+            fsw_core,
+            plant_core,
+            ..CoresConfig::default()
+        };
+        assert!(!loops_may_share_cpu(&cores(1, 0), 2), "the default layout");
+        assert!(loops_may_share_cpu(&cores(0, 0), 2));
+        assert!(loops_may_share_cpu(&cores(1, 0), 1), "one CPU");
+        assert!(!loops_may_share_cpu(&cores(-1, -1), 2), "unpinned, spread");
+        assert!(!loops_may_share_cpu(&cores(-1, 0), 4));
+        assert!(loops_may_share_cpu(&cores(-1, -1), 1));
     }
 }

@@ -22,7 +22,9 @@ pub use health::{HealthReporter, PeerStats};
 pub use loop_config::{LoopConfig, Role};
 pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
-pub use realtime::{leave_realtime, make_realtime, pin_current_thread, RtStatus};
+pub use realtime::{
+    current_nice, leave_realtime, make_realtime, pin_current_thread, set_lockstep_nice, RtStatus,
+};
 pub use ros2_side::{
     monitor_start_delay_ns, ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side,
     SideStats, SIDE_IDLE_SLEEP,
@@ -47,10 +49,20 @@ pub struct ProcArgs {
     pub epoch_ns: u64,
 }
 
-/// Busy-waits (spin, then yield) until `poll` returns `Some`, `give_up()` is true, or
-/// `deadline_ns` passes. The fast path of lockstep: no syscall while the peer answers within
-/// microseconds, and a yield now and then so the recorder threads get the core.
-pub fn poll_until<T>(deadline_ns: u64, mut poll: impl FnMut() -> Option<T>) -> Option<T> {
+/// Busy-waits until `poll` returns `Some`, a stop is requested or `deadline_ns` passes. The
+/// fast path of lockstep: no syscall while the peer answers within microseconds.
+///
+/// `yield_cpu`: a `sched_yield` every 64 polls, for loops that may share one CPU (the peer
+/// runs only when this one lets it). Otherwise never: a yield hands the CPU to any other
+/// runnable thread for its whole time slice (EEVDF moves the yielder's deadline a slice
+/// out), and with other processes busy on the machine that was a slice lost nearly every
+/// frame (measured: the nominal flight beside two CPU hogs took 18 s with the yields, 1.0 s
+/// without). The recorder threads still get a CPU: the scheduler preempts the spinner.
+pub fn poll_until<T>(
+    deadline_ns: u64,
+    yield_cpu: bool,
+    mut poll: impl FnMut() -> Option<T>,
+) -> Option<T> {
     let mut spins = 0u32;
     loop {
         if let Some(v) = poll() {
@@ -61,11 +73,26 @@ pub fn poll_until<T>(deadline_ns: u64, mut poll: impl FnMut() -> Option<T>) -> O
             if monotonic_ns() >= deadline_ns || stop_requested() {
                 return None;
             }
-            std::thread::yield_now();
+            if yield_cpu {
+                std::thread::yield_now();
+            }
         } else {
             std::hint::spin_loop();
         }
     }
+}
+
+/// How long a start-up or shut-down handshake spins before it naps (ns), and its nap.
+const HANDSHAKE_SPIN_NS: u64 = 100_000;
+const HANDSHAKE_NAP_NS: u64 = 100_000;
+
+/// Start-up and shut-down handshakes (the peer connected, the peer's last heartbeat): spins
+/// 100 us, then polls every 100 us asleep, until `poll` returns `Some`, a stop is requested
+/// or `deadline_ns` passes. A peer still starting needs milliseconds and may need this
+/// process's CPU for them; a peer that is already up answers within the spin.
+pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option<T> {
+    let spin_until_ns = monotonic_ns() + HANDSHAKE_SPIN_NS;
+    poll_rt(spin_until_ns, deadline_ns, HANDSHAKE_NAP_NS, poll)
 }
 
 /// Real-time wait for a peer's message: busy-polls (no syscall, so a message is seen within

@@ -6,6 +6,8 @@ pub struct RtStatus {
     pub core: Option<usize>,
     pub sched_policy: &'static str,
     pub mlockall: bool,
+    /// The loop thread's nice value (lockstep: `[cores] lockstep_nice` when permitted).
+    pub nice: i32,
     pub warnings: Vec<String>,
 }
 
@@ -75,4 +77,33 @@ pub fn leave_realtime() {
         }
         libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
     }
+}
+
+/// Lockstep: sets the calling thread's nice value to `nice`; threads it starts afterwards
+/// inherit it, so call it before the process starts any (its loop, recorders and DDS threads
+/// then keep their relative weights and only other processes weigh less). 0 leaves it as it
+/// is. Returns why it was refused (negative values need CAP_SYS_NICE): a warning, not an
+/// error.
+pub fn set_lockstep_nice(nice: i32) -> Result<(), String> {
+    if nice == 0 {
+        return Ok(());
+    }
+    // SAFETY: plain syscall on the calling thread (Linux: PRIO_PROCESS 0 is this thread).
+    let rc = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) };
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "nice {nice} not permitted ({}); running at nice {}, a loaded machine will slow the lockstep flight",
+            std::io::Error::last_os_error(),
+            current_nice()
+        ))
+    }
+}
+
+/// The calling thread's nice value.
+pub fn current_nice() -> i32 {
+    // SAFETY: plain syscall; -1 is also a valid nice value, so errno is not consulted (the
+    // call cannot fail for the calling thread).
+    unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) }
 }
