@@ -46,6 +46,13 @@ pub struct FswStats {
 /// Real time: the poll period of a wait for the sensor frame once its spin is over.
 const NAP_NS: u64 = 50_000;
 
+/// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
+/// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
+/// arrives (not two), and the plant's Finished, sent once after its last frame, is still seen
+/// within a few microseconds. The count runs across frames, so the heartbeats (one every
+/// `health_period_frames`) are drained as they come.
+const PLANT_HEALTH_EVERY_POLLS: u64 = 64;
+
 fn bus(e: BusError) -> String {
     e.to_string()
 }
@@ -160,6 +167,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut published = Published::default();
     let mut stall_pending = lc.inject_stall_at_s >= 0.0 && lc.inject_stall_ns > 0;
     let mut k: u64 = 0;
+    let mut empty_polls: u64 = 0;
 
     let plant_finished = |h: &mut N::Sub<Health>| -> bool {
         let mut done = false;
@@ -183,7 +191,10 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                     match sensors.try_recv() {
                         Ok(Some(f)) => Some(Wake::Frame(f)),
                         Ok(None) => {
-                            plant_finished(&mut plant_health).then_some(Wake::PlantFinished)
+                            empty_polls += 1;
+                            (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
+                                && plant_finished(&mut plant_health))
+                            .then_some(Wake::PlantFinished)
                         }
                         Err(e) => {
                             bus_err = Some(e.to_string());
@@ -194,7 +205,8 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 if let Some(e) = bus_err {
                     return Err(format!("fsw: {e}"));
                 }
-                woke_ns = monotonic_ns();
+                // Lockstep keeps no timing record: no clock reads it would not use.
+                woke_ns = 0;
                 w
             }
             Mode::Realtime => {
@@ -257,9 +269,12 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                         std::hint::spin_loop();
                     }
                 }
-                let step_start_ns = monotonic_ns();
+                let timed = lc.mode == Mode::Realtime;
+                let step_start_ns = if timed { monotonic_ns() } else { 0 };
                 let cmd = fc.step(&frame);
-                step_ns = monotonic_ns() - step_start_ns;
+                if timed {
+                    step_ns = monotonic_ns() - step_start_ns;
+                }
                 let sent = commands.publish(&cmd);
                 let sent_ns = monotonic_ns();
                 if lc.mode == Mode::Lockstep {
@@ -332,10 +347,10 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 t.health(&h);
             }
         }
-        let end_ns = monotonic_ns();
         let mut overrun = false;
         let mut next_k = k + 1;
         if lc.mode == Mode::Realtime {
+            let end_ns = monotonic_ns();
             let next_release = release_ns + lc.frame_ns;
             if end_ns > next_release {
                 overrun = true;

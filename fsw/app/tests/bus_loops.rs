@@ -86,10 +86,15 @@ impl FlightComputer for EchoFsw {
 }
 
 fn loop_config(frames: u64) -> LoopConfig {
+    loop_config_with(frames, &[])
+}
+
+/// As [`loop_config`], with `--set` overrides.
+fn loop_config_with(frames: u64, sets: &[String]) -> LoopConfig {
     let cfg: zulu::config::LaunchConfig<TestFsw, TestPlant> = zulu::config::LaunchConfig::parse(
         &format!("[run]\nduration_s = {}\nlockstep_frame_timeout_ms = 50\n[cores]\nfsw_core = -1\nplant_core = -1\n", frames as f64 * 0.01),
         Path::new("bus_loops.toml"),
-        &[],
+        sets,
     )
     .expect("test config");
     LoopConfig::new(&cfg, zulu::proc::Role::Plant, 0)
@@ -164,9 +169,16 @@ fn fly(
     frames: u64,
     faults_at: Option<u64>,
 ) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
+    fly_with(name, loop_config(frames), faults_at)
+}
+
+fn fly_with(
+    name: &str,
+    lc: LoopConfig,
+    faults_at: Option<u64>,
+) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
     let prefix = RunPrefix::unique();
     let out = out_dir(name);
-    let lc = loop_config(frames);
     let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
     let fsw = std::thread::spawn(move || {
         let mut node = Iox2Node::open(&p2, "fsw").unwrap();
@@ -213,6 +225,7 @@ fn lockstep_answers_every_frame_records_every_frame_and_repeats_bit_for_bit() {
     assert_eq!((ps.held_frames, ps.rejected_total), (0, 0));
     assert_eq!(fs.frames_stepped, 2000);
     assert_eq!(fs.safe_mode_entries, 0);
+    assert_eq!(fs.end_reason, "plant finished the flight");
     let truth = Table::read(&a.join("plant_truth.csv")).unwrap();
     let rec = Table::read(&a.join("fsw_record.csv")).unwrap();
     let seq = truth.col("seq").unwrap();
@@ -235,6 +248,21 @@ fn lockstep_answers_every_frame_records_every_frame_and_repeats_bit_for_bit() {
         truth.rows[1999][alt] > 1000.0 + 1.0,
         "the stand-in plant must move for this test to mean anything"
     );
+}
+
+#[test]
+fn the_plants_finished_ends_the_fsw_loop_with_a_heartbeat_every_frame() {
+    // The lockstep FSW looks at the plant's heartbeats on every 64th empty poll of the sensor
+    // frames only: with one heartbeat per frame (more than it drains some frames) the
+    // Finished after the last frame must still end its loop, without a peer loss.
+    let lc = loop_config_with(500, &["run.health_period_frames=1".to_string()]);
+    assert_eq!(lc.health_period_frames, 1);
+    let (_, ps, fs) = fly_with("hb_every_frame", lc, None);
+    assert_eq!(ps.frames, 500);
+    assert_eq!(fs.frames_stepped, 500);
+    assert_eq!(fs.end_reason, "plant finished the flight");
+    assert_eq!((fs.safe_mode_entries, fs.peer_timeouts), (0, 0));
+    assert_eq!(ps.peer_timeouts, 0);
 }
 
 #[test]

@@ -164,6 +164,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             t.sensor_frame(&frame);
             t.truth(&truth);
         }
+        // Drain the FSW's heartbeats (they carry nothing the plant acts on in flight) while
+        // the FSW computes its answer, not between the answer and the next frame.
+        while let Ok(Some(_)) = ep.fsw_health.try_recv() {}
         if frame.stamp.as_secs_f64() >= next_progress_s {
             let phase = FlightPhase::from_u8(last_cmd.phase)
                 .map(|p| p.name())
@@ -289,8 +292,6 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 deadline_miss: answer.is_none(),
             });
         }
-        // Drain the FSW's heartbeats (they carry nothing the plant acts on in flight).
-        while let Ok(Some(_)) = ep.fsw_health.try_recv() {}
         let state = if watch.is_lost() {
             NodeState::PeerLost
         } else {
