@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PlantTruth.msg"
   "msg/Health.msg"
   "msg/GroundCommand.msg"
+  "msg/GroundCommandVerdict.msg"
   DEPENDENCIES builtin_interfaces
 )
 

@@ -15,6 +15,7 @@
 mod actuator_command;
 mod fsw_telemetry;
 mod ground_command;
+mod ground_command_verdict;
 mod health;
 mod phase;
 mod plant_truth;
@@ -24,6 +25,7 @@ mod time;
 pub use actuator_command::ActuatorCommand;
 pub use fsw_telemetry::FswTelemetry;
 pub use ground_command::{GroundCommand, GroundCommandCode};
+pub use ground_command_verdict::{GroundCommandVerdict, GroundVerdictCode};
 pub use health::{Health, NodeId, NodeState};
 pub use phase::FlightPhase;
 pub use plant_truth::PlantTruth;

@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 
 use serde::ser::{self, Serialize};
 use zulu_msgs::{
-    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    SensorFrame, Time,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -381,6 +382,10 @@ fn all_messages() -> Vec<(&'static str, Vec<(String, Shape)>)> {
         ("PlantTruth", rust_fields::<PlantTruth>()),
         ("Health", rust_fields::<Health>()),
         ("GroundCommand", rust_fields::<GroundCommand>()),
+        (
+            "GroundCommandVerdict",
+            rust_fields::<GroundCommandVerdict>(),
+        ),
     ]
 }
 
@@ -526,6 +531,29 @@ fn ground_command_constants_match_the_rust_enum() {
         GroundCommandCode::from_u8(0),
         None,
         "0 must command nothing"
+    );
+}
+
+/// GroundCommandVerdict's constants name exactly the `GroundVerdictCode` wire values.
+#[test]
+fn ground_verdict_constants_match_the_rust_enum() {
+    use zulu_msgs::GroundVerdictCode;
+    let text = read_msg("GroundCommandVerdict");
+    for code in GroundVerdictCode::ALL {
+        let line = format!("uint8 VERDICT_{}={}", code.name(), code as u8);
+        assert!(
+            text.lines().any(|l| l.trim() == line),
+            "GroundCommandVerdict.msg lacks '{line}'"
+        );
+    }
+    let constants = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("uint8 VERDICT_"))
+        .count();
+    assert_eq!(
+        constants,
+        GroundVerdictCode::ALL.len(),
+        "GroundCommandVerdict.msg: stray VERDICT_ constants"
     );
 }
 

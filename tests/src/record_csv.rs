@@ -7,10 +7,10 @@
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use zulu_msgs::{Health, PlantTruth, SensorFrame};
+use zulu_msgs::{GroundCommandCode, GroundVerdictCode, Health, PlantTruth, SensorFrame};
 
 use crate::record_file::{RecordFile, RecordRow};
-use crate::record_types::{FswRecord, FswTiming, PlantTiming};
+use crate::record_types::{FswRecord, FswTiming, GroundCommandRecord, PlantTiming};
 
 /// The extension of a binary record file.
 pub const RECORD_EXT: &str = "rec";
@@ -33,8 +33,13 @@ impl RecordKind {
     }
 }
 
-/// Every record file a process writes (the timing ones only in real time).
-pub const RECORDS: [RecordKind; 7] = [
+/// The FSW's ground-command record: written only with `[ros2] ground_commands = true` (the
+/// FSW then has an inbox); without, there is no such file, no CSV and no mcap channel.
+pub const GROUND_COMMANDS_STEM: &str = "fsw_ground_commands";
+
+/// Every record file a process writes (the timing ones only in real time, the ground
+/// commands only when the FSW takes them).
+pub const RECORDS: [RecordKind; 8] = [
     RecordKind {
         stem: "plant_truth",
         convert: record_to_csv::<PlantTruth>,
@@ -63,7 +68,40 @@ pub const RECORDS: [RecordKind; 7] = [
         stem: "plant_timing",
         convert: record_to_csv::<PlantTiming>,
     },
+    RecordKind {
+        stem: GROUND_COMMANDS_STEM,
+        convert: ground_commands_to_csv,
+    },
 ];
+
+/// Text columns a conversion appends after the row's own, for a human reading the CSV (what
+/// a numeric code means); derived from the row, so the binary record does not hold them.
+pub struct ReadableColumns<T> {
+    /// The column names, comma-separated.
+    pub names: &'static str,
+    /// Appends the cells, comma-separated, without a leading comma.
+    pub write: fn(&T, &mut String),
+}
+
+/// `command_name,verdict_name,applied_t_s`: the command's `CODE_*` name, the verdict's
+/// `VERDICT_*` name (`UNKNOWN` for a value that is none), the application time in seconds.
+pub const GROUND_READABLE: ReadableColumns<GroundCommandRecord> = ReadableColumns {
+    names: "command_name,verdict_name,applied_t_s",
+    write: |r, out| {
+        let command = GroundCommandCode::from_u8(r.command.code).map_or("UNKNOWN", |c| c.name());
+        let verdict = GroundVerdictCode::from_u8(r.verdict.code).map_or("UNKNOWN", |c| c.name());
+        out.push_str(command);
+        out.push(',');
+        out.push_str(verdict);
+        out.push(',');
+        out.push_str(zmij::Buffer::new().format(r.verdict.stamp.as_secs_f64()));
+    },
+};
+
+/// `fsw_ground_commands.rec` into `fsw_ground_commands.csv`, with [`GROUND_READABLE`].
+pub fn ground_commands_to_csv(bin: &Path, csv: &Path) -> Result<Converted, String> {
+    rows_to_csv::<GroundCommandRecord>(bin, csv, Some(&GROUND_READABLE))
+}
 
 /// What one conversion did.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -77,6 +115,15 @@ pub struct Converted {
 /// Decodes the record file `bin` (rows of `T`) and writes them to `csv` as CSV; errors name
 /// `bin`. A file of no rows gives an empty CSV (no header), as the recorder wrote before.
 pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
+    rows_to_csv::<T>(bin, csv, None)
+}
+
+/// As [`record_to_csv`], with `readable`'s columns after the row's own.
+fn rows_to_csv<T: RecordRow>(
+    bin: &Path,
+    csv: &Path,
+    readable: Option<&ReadableColumns<T>>,
+) -> Result<Converted, String> {
     let file = RecordFile::read(bin)?;
     let (rows, dropped_partial) = file
         .decode_rows::<T>()
@@ -85,13 +132,18 @@ pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, 
     let mut out = BufWriter::with_capacity(1 << 20, std::fs::File::create(csv).map_err(write_err)?);
     if let Some(first) = rows.first() {
         let names = crate::record_row::row_names(first).map_err(|e| e.to_string())?;
-        writeln!(out, "{}", names.join(",")).map_err(write_err)?;
+        let extra = readable.map_or(String::new(), |x| format!(",{}", x.names));
+        writeln!(out, "{}{extra}", names.join(",")).map_err(write_err)?;
     }
     let mut line = String::with_capacity(4096);
     for r in &rows {
         line.clear();
         crate::record_row::write_row(r, &mut line)
             .map_err(|e| format!("{}: {e}", bin.display()))?;
+        if let Some(x) = readable {
+            line.push(',');
+            (x.write)(r, &mut line);
+        }
         line.push('\n');
         out.write_all(line.as_bytes()).map_err(write_err)?;
     }
@@ -267,6 +319,57 @@ mod tests {
         assert!(read("fsw_record.csv").starts_with("telemetry.seq,telemetry.stamp.sec,"));
         remove_binary_records(&d);
         assert!(!d.join("plant_truth.rec").exists());
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// `fsw_ground_commands.csv`: each row's own columns as `write_row` writes them (the
+    /// command as received, the verdict), then the readable names and the application time
+    /// in seconds; an unknown code reads `UNKNOWN`.
+    #[test]
+    fn ground_commands_csv_has_the_row_and_readable_columns() {
+        use zulu_msgs::{GroundCommand, GroundCommandVerdict};
+        let d = tmp("ground");
+        let rows: Vec<GroundCommandRecord> = [(1u8, 0u8), (3, 6), (42, 2)]
+            .into_iter()
+            .enumerate()
+            .map(|(k, (code, verdict))| GroundCommandRecord {
+                command: GroundCommand {
+                    seq: 10 + k as u64,
+                    stamp: Time::from_secs_f64(19.5),
+                    code,
+                    heading_change_rad: -0.05,
+                },
+                verdict: GroundCommandVerdict {
+                    seq: 1 + k as u64,
+                    stamp: Time::from_secs_f64(20.01),
+                    command_seq: 10 + k as u64,
+                    command_code: code,
+                    code: verdict,
+                },
+            })
+            .collect();
+        record(&d.join(format!("{GROUND_COMMANDS_STEM}.rec")), &rows);
+        let done = convert_run_records(&d).unwrap();
+        assert_eq!(done.len(), 1);
+        let text = std::fs::read_to_string(d.join(format!("{GROUND_COMMANDS_STEM}.csv"))).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(
+            lines[0],
+            "command.seq,command.stamp.sec,command.stamp.nanosec,command.code,\
+             command.heading_change_rad,verdict.seq,verdict.stamp.sec,verdict.stamp.nanosec,\
+             verdict.command_seq,verdict.command_code,verdict.code,\
+             command_name,verdict_name,applied_t_s"
+        );
+        let own = old_csv(&rows);
+        for (i, (line, own)) in lines[1..].iter().zip(own.lines().skip(1)).enumerate() {
+            let names = [
+                "SAFE_MODE_ENTER,ACCEPTED",
+                "HEADING_CHANGE,STALE",
+                "UNKNOWN,UNKNOWN_CODE",
+            ];
+            assert_eq!(*line, format!("{own},{},20.01", names[i]));
+        }
+        assert_eq!(lines.len(), 4);
         std::fs::remove_dir_all(&d).unwrap();
     }
 

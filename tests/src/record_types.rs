@@ -2,9 +2,14 @@
 //! cycle row (telemetry + command), and the real-time timing rows. Here, in the `zulu` crate,
 //! because the launcher decodes every record file after the flight (`record_csv.rs`); the
 //! serde field names are the CSV columns (`fsw_timing.csv`: `seq,release_jitter_ns,...`).
+//! Parts that are ROS 2 messages are recorded as their serialized messages, so `flight.mcap`
+//! takes the bytes as they are.
 
 use serde::{Deserialize, Serialize};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    SensorFrame,
+};
 
 use crate::record_file::{append_message, decode_message, RecordRow};
 
@@ -14,6 +19,16 @@ use crate::record_file::{append_message, decode_message, RecordRow};
 pub struct FswRecord {
     pub telemetry: FswTelemetry,
     pub command: ActuatorCommand,
+}
+
+/// One row of `fsw_ground_commands.csv` (only with `[ros2] ground_commands = true`): a ground
+/// command the FSW took from its inbox, exactly as received, then what the FSW made of it
+/// (the frame time it was applied at, the verdict code). Recorded as two messages, the
+/// `GroundCommand` then the `GroundCommandVerdict`, each a ROS 2 serialized message.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct GroundCommandRecord {
+    pub command: GroundCommand,
+    pub verdict: GroundCommandVerdict,
 }
 
 /// One row of `fsw_timing.csv` (real time).
@@ -84,6 +99,24 @@ impl RecordRow for FswRecord {
     }
 }
 
+impl RecordRow for GroundCommandRecord {
+    const ROW_TYPE: &'static str = "zulu/GroundCommandRecord";
+    const PARTS: &'static [&'static str] = &[
+        "zulu_msgs/msg/GroundCommand",
+        "zulu_msgs/msg/GroundCommandVerdict",
+    ];
+    fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+        append_message(out, &self.command)?;
+        append_message(out, &self.verdict)
+    }
+    fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+        Ok(Self {
+            command: decode_message(parts[0]).map_err(|e| format!("command: {e}"))?,
+            verdict: decode_message(parts[1]).map_err(|e| format!("verdict: {e}"))?,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,6 +134,13 @@ mod tests {
             [
                 <FswTelemetry as BusMessage>::ROS_TYPE,
                 <ActuatorCommand as BusMessage>::ROS_TYPE
+            ]
+        );
+        assert_eq!(
+            GroundCommandRecord::PARTS,
+            [
+                <GroundCommand as BusMessage>::ROS_TYPE,
+                <GroundCommandVerdict as BusMessage>::ROS_TYPE
             ]
         );
     }

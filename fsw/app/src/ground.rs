@@ -4,11 +4,21 @@
 //! drains the inbox at each frame boundary, just before the flight computer steps the frame,
 //! so an accepted command shows in the very command that answers that frame. The flight
 //! software validates and counts each one; each verdict is also said on stderr through a
-//! bounded lock-free queue to a printer thread (the ground operator's confirmation).
+//! bounded lock-free queue to a printer thread (the ground operator's confirmation), and
+//! recorded with the command as received (`fsw_ground_commands.rec`, a `RecordSink` like the
+//! loop's records: lossless in lockstep, dropped and counted in real time).
+
+use std::path::Path;
 
 use zulu::proc::{EventLog, Inbox};
+use zulu::record::RecordSink;
+use zulu::record_csv::{GROUND_COMMANDS_STEM, RECORD_EXT};
+use zulu::record_types::GroundCommandRecord;
 use zulu_fsw::ground_command::{GroundAction, GroundRejection};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandCode, SensorFrame};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandCode, GroundCommandVerdict,
+    GroundVerdictCode, SensorFrame,
+};
 
 use crate::FlightComputer;
 
@@ -25,6 +35,29 @@ pub type GroundVerdict = Result<GroundAction, GroundRejection>;
 
 /// Verdict lines queued for the printer; a full queue drops the line (counted by the log).
 const VERDICT_LOG_CAPACITY: usize = 256;
+
+/// Ground-command rows queued for their recorder: the inbox's capacity, so a full inbox
+/// drained over several frames never waits on (lockstep) or loses (real time) a record while
+/// the recorder thread (1 ms naps) keeps up.
+const GROUND_RECORD_CAPACITY: usize = GROUND_QUEUE_CAPACITY;
+
+/// The wire value of `verdict` (`GroundCommandVerdict.code`).
+pub fn verdict_code(verdict: &GroundVerdict) -> GroundVerdictCode {
+    match verdict {
+        Ok(_) => GroundVerdictCode::Accepted,
+        Err(GroundRejection::NonFinite) => GroundVerdictCode::NonFinite,
+        Err(GroundRejection::UnknownCode) => GroundVerdictCode::UnknownCode,
+        Err(GroundRejection::OutOfRange) => GroundVerdictCode::OutOfRange,
+        Err(GroundRejection::Duplicate) => GroundVerdictCode::Duplicate,
+        Err(GroundRejection::OutOfOrder) => GroundVerdictCode::OutOfOrder,
+        Err(GroundRejection::Stale) => GroundVerdictCode::Stale,
+    }
+}
+
+/// The record file of the ground commands in the run directory `out`.
+fn ground_record_path(out: &Path) -> std::path::PathBuf {
+    out.join(format!("{GROUND_COMMANDS_STEM}.{RECORD_EXT}"))
+}
 
 /// Where the loop finds its ground commands: never blocks, never calls DDS.
 pub trait GroundInbox {
@@ -44,28 +77,59 @@ pub struct WithGroundCommands<F, I = Inbox<GroundCommand>> {
     inbox: Option<I>,
     taken: u64,
     log: Option<EventLog>,
+    record: Option<RecordSink<GroundCommandRecord>>,
 }
 
 impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
-    /// With an inbox, also starts the printer of the verdicts (`fsw: ground command ...`).
-    pub fn new(inner: F, inbox: Option<I>) -> std::io::Result<Self> {
-        let log = match inbox {
-            Some(_) => Some(EventLog::spawn(VERDICT_LOG_CAPACITY)?),
-            None => None,
+    /// With an inbox, also starts the printer of the verdicts (`fsw: ground command ...`) and
+    /// the recorder of the commands into `out/fsw_ground_commands.rec` (`lossless`: lockstep,
+    /// a full queue waits; otherwise it drops and counts). Without an inbox neither exists and
+    /// no record file is made.
+    pub fn new(inner: F, inbox: Option<I>, out: &Path, lossless: bool) -> std::io::Result<Self> {
+        let (log, record) = match inbox {
+            Some(_) => (
+                Some(EventLog::spawn(VERDICT_LOG_CAPACITY)?),
+                Some(RecordSink::spawn(
+                    &ground_record_path(out),
+                    GROUND_RECORD_CAPACITY,
+                    lossless,
+                )?),
+            ),
+            None => (None, None),
         };
         Ok(Self {
             inner,
             inbox,
             taken: 0,
             log,
+            record,
         })
     }
 
-    /// Prints the verdicts still queued and stops the printer.
-    pub fn finish(self) {
+    /// Prints the verdicts still queued, stops the printer, closes the record (its writer
+    /// drains the queue first). A record that could not be written fails the run.
+    pub fn finish(self) -> Result<(), String> {
         if let Some(log) = self.log {
             log.finish();
         }
+        let Some(record) = self.record else {
+            return Ok(());
+        };
+        let dropped = record.dropped();
+        if dropped > 0 {
+            zulu::proc::say(&format!(
+                "fsw: {dropped} ground-command record(s) dropped (recorder queue full)"
+            ));
+        }
+        record
+            .finish()
+            .map(|_| ())
+            .map_err(|e| format!("fsw: ground-command record: {e}"))
+    }
+
+    /// Ground-command rows the recorder could not take (real time only; lockstep waits).
+    pub fn records_dropped(&self) -> u64 {
+        self.record.as_ref().map_or(0, RecordSink::dropped)
     }
 
     /// Ground commands taken from the inbox and handed to the flight computer so far.
@@ -77,8 +141,9 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
         &self.inner
     }
 
-    /// Hands at most [`GROUND_COMMANDS_PER_FRAME`] queued commands to the flight computer.
-    /// Lock-free; allocation-free but for the verdict lines.
+    /// Hands at most [`GROUND_COMMANDS_PER_FRAME`] queued commands to the flight computer,
+    /// and queues each with its verdict for the record. Lock-free; allocation-free but for
+    /// the verdict lines.
     fn drain(&mut self) {
         let Some(inbox) = self.inbox.as_mut() else {
             return;
@@ -89,11 +154,28 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
             };
             let verdict = self.inner.ground_command(&cmd);
             self.taken += 1;
-            if let (Some(log), Some(verdict)) = (self.log.as_mut(), verdict) {
+            let Some(verdict) = verdict else {
+                continue;
+            };
+            // The FSW's time the command was checked against and applied at: the stamp of
+            // its last accepted frame (the frame boundary before the next step).
+            let applied = self.inner.telemetry().stamp;
+            if let Some(record) = self.record.as_mut() {
+                record.push(GroundCommandRecord {
+                    command: cmd,
+                    verdict: GroundCommandVerdict {
+                        seq: self.taken,
+                        stamp: applied,
+                        command_seq: cmd.seq,
+                        command_code: cmd.code,
+                        code: verdict_code(&verdict) as u8,
+                    },
+                });
+            }
+            if let Some(log) = self.log.as_mut() {
                 // A rare event (ground commands, at most a few per frame): the line is built
                 // here and printed by the log's thread.
-                let t_s = self.inner.telemetry().stamp.as_secs_f64();
-                log.say(describe(&cmd, &verdict, t_s));
+                log.say(describe(&cmd, &verdict, applied.as_secs_f64()));
             }
         }
     }
@@ -115,6 +197,9 @@ impl<F: FlightComputer, I: GroundInbox> FlightComputer for WithGroundCommands<F,
     }
     fn ground_command(&mut self, cmd: &GroundCommand) -> Option<GroundVerdict> {
         self.inner.ground_command(cmd)
+    }
+    fn ground_records_dropped(&self) -> u64 {
+        self.records_dropped() + self.inner.ground_records_dropped()
     }
 }
 
@@ -158,19 +243,25 @@ mod tests {
         )
     }
 
-    /// Records what reaches it, in order, and which frame came after.
+    /// Records what reaches it, in order, and which frame came after; its time is the
+    /// stamp of the last frame it stepped, as the flight software's.
     #[derive(Default)]
     struct Recorder {
         events: Vec<String>,
+        now: zulu_msgs::Time,
     }
 
     impl FlightComputer for Recorder {
         fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand {
             self.events.push(format!("frame {}", frame.seq));
+            self.now = frame.stamp;
             ActuatorCommand::default()
         }
         fn telemetry(&self) -> FswTelemetry {
-            FswTelemetry::default()
+            FswTelemetry {
+                stamp: self.now,
+                ..Default::default()
+            }
         }
         fn peer_lost(&mut self) {}
         fn ground_command(&mut self, cmd: &GroundCommand) -> Option<GroundVerdict> {
@@ -186,13 +277,34 @@ mod tests {
     fn frame(seq: u64) -> SensorFrame {
         SensorFrame {
             seq,
+            stamp: zulu_msgs::Time::from_secs_f64(seq as f64 * 0.01),
             ..Default::default()
         }
     }
 
+    /// A fresh run directory for one test.
+    fn out_dir(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("zulu_ground_{name}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn with_inbox(q: Queue, out: &Path) -> WithGroundCommands<Recorder, Queue> {
+        WithGroundCommands::new(Recorder::default(), Some(q), out, true).unwrap()
+    }
+
+    fn recorded(out: &Path) -> Vec<GroundCommandRecord> {
+        let file = zulu::record_file::RecordFile::read(&ground_record_path(out)).unwrap();
+        let (rows, cut) = file.decode_rows::<GroundCommandRecord>().unwrap();
+        assert!(!cut);
+        rows
+    }
+
     #[test]
     fn queued_commands_reach_the_flight_computer_before_the_next_frame_in_order() {
-        let mut fc = WithGroundCommands::new(Recorder::default(), Some(queue([]))).unwrap();
+        let out = out_dir("order");
+        let mut fc = with_inbox(queue([]), &out);
         fc.step(&frame(1));
         fc.inbox.as_mut().unwrap().0.extend(queue([10, 11]).0);
         fc.step_without_frame();
@@ -202,7 +314,93 @@ mod tests {
             ["frame 1", "ground 10", "ground 11", "frame 2"]
         );
         assert_eq!(fc.taken(), 2);
-        fc.finish();
+        fc.finish().unwrap();
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    /// Each command taken is recorded as received, with the FSW time of the frame boundary
+    /// it was applied at (the last frame's stamp) and its verdict's code; the verdicts count
+    /// from 1.
+    #[test]
+    fn each_command_is_recorded_as_received_with_its_verdict_and_frame_time() {
+        let out = out_dir("record");
+        let mut fc = with_inbox(queue([]), &out);
+        fc.step(&frame(7));
+        let sent: Vec<GroundCommand> = [(10, 1, 0.0), (11, 3, f64::NAN), (12, 3, -0.05)]
+            .into_iter()
+            .map(|(seq, code, change)| GroundCommand {
+                seq,
+                stamp: zulu_msgs::Time { sec: 0, nanosec: 7 },
+                code,
+                heading_change_rad: change,
+            })
+            .collect();
+        fc.inbox
+            .as_mut()
+            .unwrap()
+            .0
+            .extend(sent[..2].iter().copied());
+        fc.step(&frame(8));
+        fc.inbox.as_mut().unwrap().0.push_back(sent[2]);
+        fc.step(&frame(9));
+        fc.finish().unwrap();
+        let rows = recorded(&out);
+        assert_eq!(rows.len(), 3);
+        let applied = [frame(7).stamp, frame(7).stamp, frame(8).stamp];
+        // Recorder: even seq accepted, odd seq a duplicate.
+        let codes = [
+            GroundVerdictCode::Accepted,
+            GroundVerdictCode::Duplicate,
+            GroundVerdictCode::Accepted,
+        ];
+        for (i, r) in rows.iter().enumerate() {
+            // Bit for bit as received (NaN included).
+            assert_eq!(r.command.seq, sent[i].seq);
+            assert_eq!(r.command.stamp, sent[i].stamp);
+            assert_eq!(r.command.code, sent[i].code);
+            assert_eq!(
+                r.command.heading_change_rad.to_bits(),
+                sent[i].heading_change_rad.to_bits()
+            );
+            assert_eq!(r.verdict.seq, i as u64 + 1);
+            assert_eq!(r.verdict.stamp, applied[i], "row {i}");
+            assert_eq!(r.verdict.command_seq, sent[i].seq);
+            assert_eq!(r.verdict.command_code, sent[i].code);
+            assert_eq!(r.verdict.code, codes[i] as u8, "row {i}");
+        }
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    /// One wire value per rejection cause, named as the cause (`OutOfOrder` is
+    /// `OUT_OF_ORDER`), and accepted is 0.
+    #[test]
+    fn every_rejection_cause_has_its_own_verdict_code() {
+        use GroundRejection::*;
+        let causes = [
+            NonFinite,
+            UnknownCode,
+            OutOfRange,
+            Duplicate,
+            OutOfOrder,
+            Stale,
+        ];
+        let mut seen = vec![verdict_code(&Ok(GroundAction::EnterSafeMode)) as u8];
+        assert_eq!(seen[0], 0);
+        for why in causes {
+            let code = verdict_code(&Err(why));
+            let snake: String = format!("{why:?}")
+                .chars()
+                .enumerate()
+                .flat_map(|(i, c)| {
+                    let sep = (i > 0 && c.is_uppercase()).then_some('_');
+                    sep.into_iter().chain(c.to_uppercase())
+                })
+                .collect();
+            assert_eq!(code.name(), snake);
+            assert!(!seen.contains(&(code as u8)), "{why:?}: code reused");
+            seen.push(code as u8);
+        }
+        assert_eq!(seen.len(), GroundVerdictCode::ALL.len());
     }
 
     #[test]
@@ -226,7 +424,8 @@ mod tests {
     #[test]
     fn a_flood_is_spread_over_frames_in_order() {
         let n = GROUND_QUEUE_CAPACITY as u64;
-        let mut fc = WithGroundCommands::new(Recorder::default(), Some(queue(0..n))).unwrap();
+        let out = out_dir("flood");
+        let mut fc = with_inbox(queue(0..n), &out);
         fc.step(&frame(1));
         assert_eq!(fc.taken(), GROUND_COMMANDS_PER_FRAME as u64);
         let frames_needed = GROUND_QUEUE_CAPACITY.div_ceil(GROUND_COMMANDS_PER_FRAME) as u64;
@@ -240,14 +439,26 @@ mod tests {
         assert_eq!(grounds, expected.iter().collect::<Vec<_>>());
         // Eight commands, then the frame they precede.
         assert_eq!(events[GROUND_COMMANDS_PER_FRAME], "frame 1");
+        fc.finish().unwrap();
+        // Every one recorded, in order, none lost in lockstep.
+        let seqs: Vec<u64> = recorded(&out).iter().map(|r| r.command.seq).collect();
+        assert_eq!(seqs, (0..n).collect::<Vec<_>>());
+        std::fs::remove_dir_all(&out).unwrap();
     }
 
     #[test]
     fn without_an_inbox_nothing_but_frames_reaches_the_flight_computer() {
-        let mut fc = WithGroundCommands::<_, Queue>::new(Recorder::default(), None).unwrap();
+        let out = out_dir("none");
+        let mut fc =
+            WithGroundCommands::<_, Queue>::new(Recorder::default(), None, &out, true).unwrap();
         fc.step(&frame(1));
         fc.step(&frame(2));
         assert_eq!(fc.inner().events, ["frame 1", "frame 2"]);
         assert_eq!(fc.taken(), 0);
+        fc.finish().unwrap();
+        // Ground commands off: no record file at all (the launcher then writes no CSV and
+        // flight.mcap no ground-command channel).
+        assert!(!ground_record_path(&out).exists());
+        std::fs::remove_dir_all(&out).unwrap();
     }
 }

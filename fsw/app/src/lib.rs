@@ -18,7 +18,7 @@ mod ground;
 mod run;
 
 pub use ground::{
-    GroundInbox, GroundVerdict, WithGroundCommands, GROUND_COMMANDS_PER_FRAME,
+    verdict_code, GroundInbox, GroundVerdict, WithGroundCommands, GROUND_COMMANDS_PER_FRAME,
     GROUND_QUEUE_CAPACITY,
 };
 pub use run::{run_fsw, run_fsw_tapped, FswStats};
@@ -41,5 +41,10 @@ pub trait FlightComputer {
     /// Returns its verdict; stand-ins that take no ground commands ignore it (`None`).
     fn ground_command(&mut self, _cmd: &GroundCommand) -> Option<GroundVerdict> {
         None
+    }
+    /// Ground-command records dropped so far (real time; see [`WithGroundCommands`]), for
+    /// `fsw_stats.json`.
+    fn ground_records_dropped(&self) -> u64 {
+        0
     }
 }

@@ -91,13 +91,14 @@ fn fly<N: BusNode>(
     } else {
         None
     };
-    let mut fc = WithGroundCommands::new(fc, inbox)
-        .map_err(|e| format!("ground-command log thread: {e}"))?;
+    let lossless = lc.mode == zulu::config::Mode::Lockstep;
+    let mut fc = WithGroundCommands::new(fc, inbox, &args.out, lossless)
+        .map_err(|e| format!("ground-command log or record: {e}"))?;
     side.start()?;
     let flown = run_fsw_tapped(node, &mut fc, lc, &args.out, side.tap());
-    fc.finish();
+    let recorded = fc.finish();
     side.stop();
-    flown.map(|_| ())
+    flown.and(recorded)
 }
 
 fn main() -> ExitCode {

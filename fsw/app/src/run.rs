@@ -38,6 +38,8 @@ pub struct FswStats {
     pub records_dropped: u64,
     /// Heartbeats the health recorder could not take (real time only; lockstep waits).
     pub health_records_dropped: u64,
+    /// Ground-command records the recorder could not take (real time only).
+    pub ground_records_dropped: u64,
     pub max_cycle_time_ns: u64,
     pub end_reason: String,
     pub rt: RtStatus,
@@ -393,6 +395,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         }
     }
     stats.health_records_dropped = health_rec.dropped();
+    stats.ground_records_dropped = fc.ground_records_dropped();
     stats.publish_failures = published.failures;
     log.finish();
     rec.finish().map_err(|e| format!("fsw: record: {e}"))?;

@@ -1,6 +1,9 @@
 use iceoryx2::prelude::ZeroCopySend;
 use serde::{de::DeserializeOwned, Serialize};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame};
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    SensorFrame,
+};
 
 /// A message the bus can carry on either transport: plain old data for iceoryx2, serde for the
 /// CDR of ROS 2, and the names each side needs.
@@ -28,5 +31,6 @@ bus_message!(
     FswTelemetry,
     PlantTruth,
     Health,
-    GroundCommand
+    GroundCommand,
+    GroundCommandVerdict
 );

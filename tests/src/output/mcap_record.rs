@@ -6,7 +6,9 @@
 //! * message encoding `cdr`: little-endian CDR behind the 4-byte encapsulation header
 //!   `00 01 00 00` (CDR_LE), the bytes ros2-client (RustDDS 0.15.1, cdr-encoding 0.11) puts on
 //!   the wire for the same struct;
-//! * log time = publish time = the message's simulation stamp (ns since release).
+//! * log time = publish time = the message's simulation stamp (ns since release); a ground
+//!   command is logged at the FSW frame time it was applied at (publish time: its own stamp,
+//!   when the ground issued it).
 //!
 //! The messages come from the processes' binary record files (`*.rec`, `record_file.rs`):
 //! each recorded message already is the ROS 2 serialized message (CDR_LE header + CDR), so
@@ -20,10 +22,12 @@ use std::path::Path;
 use serde::Serialize;
 use zulu_bus::{BusMessage, Topic};
 use zulu_msgs::{
-    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    SensorFrame, Time,
 };
 
 use crate::record_file::{decode_message, RecordFile};
+use crate::record_types::GroundCommandRecord;
 
 /// The ros2msg dependency block every Zulu message needs (each has a `stamp`).
 pub const TIME_DEPENDENCY: &str = "\n================================================================================\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec";
@@ -37,6 +41,7 @@ pub fn msg_definition<T: BusMessage>() -> &'static str {
         "PlantTruth" => include_str!("../../../msgs/msg/PlantTruth.msg"),
         "Health" => include_str!("../../../msgs/msg/Health.msg"),
         "GroundCommand" => include_str!("../../../msgs/msg/GroundCommand.msg"),
+        "GroundCommandVerdict" => include_str!("../../../msgs/msg/GroundCommandVerdict.msg"),
         _ => "",
     }
 }
@@ -71,10 +76,9 @@ pub struct RecordSource {
 }
 
 /// Every bus topic ([`Topic::BUS`]) and the record that holds it (the processes record each
-/// message they send, `plant/app/src/run.rs`, `fsw/app/src/run.rs`). Ground commands are not
-/// bus traffic and are not recorded here: the FSW's verdict on each is in its stderr log and
-/// its counters in `fsw_record.csv` (`telemetry.ground_*`). A run without one of these files has
-/// lost a channel: [`write_mcap`] fails rather than write a file that silently lacks it.
+/// message they send, `plant/app/src/run.rs`, `fsw/app/src/run.rs`). A run without one of
+/// these files has lost a channel: [`write_mcap`] fails rather than write a file that silently
+/// lacks it. Ground commands come from their own record ([`GROUND_TOPICS`]), when there is one.
 pub const SOURCES: [RecordSource; 6] = [
     RecordSource {
         topic: Topic::SensorFrame,
@@ -108,8 +112,22 @@ pub const SOURCES: [RecordSource; 6] = [
     },
 ];
 
-/// One recorded message: (log time ns, sequence, its serialized bytes in the record file).
-type Recorded<'a> = (u64, u32, &'a [u8]);
+/// The channels of the FSW's ground-command record (`fsw_ground_commands.rec`, rows of
+/// [`GroundCommandRecord`]): part 0, each command as received, on `/zulu/ground_command`
+/// (`zulu_msgs/msg/GroundCommand`); part 1, the FSW's verdict on it, on
+/// `/zulu/ground_command_verdict` (`zulu_msgs/msg/GroundCommandVerdict`). Both logged at the
+/// FSW time the command was applied at (the verdict's stamp). The record exists only when
+/// the FSW took ground commands (`[ros2] ground_commands = true`); without it the mcap has
+/// neither channel (not an error: there was no such subscriber in the flight).
+pub const GROUND_TOPICS: [&str; 2] = ["/zulu/ground_command", "/zulu/ground_command_verdict"];
+
+/// One recorded message: (log time ns, publish time ns, sequence, its serialized bytes in the
+/// record file).
+type Recorded<'a> = (u64, u64, u32, &'a [u8]);
+
+fn nanos(t: Time) -> u64 {
+    t.as_nanos().max(0) as u64
+}
 
 /// What [`write_mcap`] wrote.
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -121,6 +139,7 @@ pub struct McapReport {
 
 struct Pending<'a> {
     log_time: u64,
+    publish_time: u64,
     order: u32,
     channel: u16,
     sequence: u32,
@@ -152,9 +171,27 @@ fn part_messages<'a, T: BusMessage>(
         .map(|(i, &data)| {
             let m: T = decode_message(data).map_err(|e| format!("row {i}: {e}"))?;
             let (stamp, seq) = stamp_seq(&m);
-            Ok((stamp.as_nanos().max(0) as u64, seq as u32, data))
+            Ok((nanos(stamp), nanos(stamp), seq as u32, data))
         })
         .collect()
+}
+
+/// The ground-command record's two channels ([`GROUND_TOPICS`]), each message as recorded:
+/// the command (sequence: its `seq`; publish time: its stamp) and the verdict (sequence and
+/// publish time its own), both logged at the verdict's stamp.
+fn ground_messages(file: &RecordFile) -> Result<[Vec<Recorded<'_>>; 2], String> {
+    file.expect::<GroundCommandRecord>()?;
+    let (msgs, _) = file.row_messages();
+    let (mut commands, mut verdicts) = (Vec::new(), Vec::new());
+    for (i, row) in msgs.chunks_exact(2).enumerate() {
+        let c: GroundCommand = decode_message(row[0]).map_err(|e| format!("row {i}: {e}"))?;
+        let v: GroundCommandVerdict =
+            decode_message(row[1]).map_err(|e| format!("row {i}: {e}"))?;
+        let at = nanos(v.stamp);
+        commands.push((at, nanos(c.stamp), c.seq as u32, row[0]));
+        verdicts.push((at, at, v.seq as u32, row[1]));
+    }
+    Ok([commands, verdicts])
 }
 
 fn source_messages<'a>(
@@ -174,10 +211,11 @@ fn source_messages<'a>(
     }
 }
 
+fn s<T: BusMessage>() -> (&'static str, String) {
+    (T::ROS_TYPE, ros2msg_schema::<T>())
+}
+
 fn schema_of(topic: Topic) -> (&'static str, String) {
-    fn s<T: BusMessage>() -> (&'static str, String) {
-        (T::ROS_TYPE, ros2msg_schema::<T>())
-    }
     match topic {
         Topic::SensorFrame => s::<SensorFrame>(),
         Topic::ActuatorCommand => s::<ActuatorCommand>(),
@@ -207,13 +245,28 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
         .compression_level(1)
         .create(BufWriter::with_capacity(1 << 20, file))
         .map_err(mcap_err)?;
-    let mut report = McapReport::default();
-    let mut pending: Vec<Pending> = Vec::new();
-    for (order, src) in SOURCES.iter().enumerate() {
+    let ground_path = rec_path(crate::record_csv::GROUND_COMMANDS_STEM);
+    let ground = match ground_path.is_file() {
+        true => Some(RecordFile::read(&ground_path)?),
+        false => None,
+    };
+    let mut channels: Vec<(String, (&str, String), Vec<Recorded>)> = Vec::new();
+    for src in &SOURCES {
         let topic = ros_topic(src.topic);
         let msgs = source_messages(&files[src.stem], src)
             .map_err(|e| format!("{}: {topic}: {e}", rec_path(src.stem).display()))?;
-        let (type_name, schema) = schema_of(src.topic);
+        channels.push((topic, schema_of(src.topic), msgs));
+    }
+    if let Some(file) = &ground {
+        let [commands, verdicts] =
+            ground_messages(file).map_err(|e| format!("{}: {e}", ground_path.display()))?;
+        let [c, v] = GROUND_TOPICS.map(str::to_string);
+        channels.push((c, s::<GroundCommand>(), commands));
+        channels.push((v, s::<GroundCommandVerdict>(), verdicts));
+    }
+    let mut report = McapReport::default();
+    let mut pending: Vec<Pending> = Vec::new();
+    for (order, (topic, (type_name, schema), msgs)) in channels.into_iter().enumerate() {
         let schema_id = w
             .add_schema(type_name, "ros2msg", schema.as_bytes())
             .map_err(mcap_err)?;
@@ -221,13 +274,17 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
             .add_channel(schema_id, &topic, "cdr", &BTreeMap::new())
             .map_err(mcap_err)?;
         report.messages.insert(topic, msgs.len() as u64);
-        pending.extend(msgs.into_iter().map(|(log_time, sequence, data)| Pending {
-            log_time,
-            order: order as u32,
-            channel,
-            sequence,
-            data,
-        }));
+        pending.extend(
+            msgs.into_iter()
+                .map(|(log_time, publish_time, sequence, data)| Pending {
+                    log_time,
+                    publish_time,
+                    order: order as u32,
+                    channel,
+                    sequence,
+                    data,
+                }),
+        );
     }
     // Time order (then topic order within one stamp), so players stream it as it flew.
     pending.sort_by_key(|p| (p.log_time, p.order));
@@ -236,7 +293,7 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
             channel_id: p.channel,
             sequence: p.sequence,
             log_time: p.log_time,
-            publish_time: p.log_time,
+            publish_time: p.publish_time,
         };
         w.write_to_known_channel(&header, p.data)
             .map_err(mcap_err)?;
@@ -424,6 +481,109 @@ mod tests {
             seen += 1;
         }
         assert_eq!(seen, 7 * 4 + 3 * 2);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The bus records every run has, `n` rows each.
+    fn bus_records(dir: &Path, n: u64) {
+        let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
+        record(dir, "plant_sensors", n, |k| SensorFrame {
+            seq: k,
+            stamp: stamp(k),
+            ..Default::default()
+        });
+        record(dir, "plant_truth", n, |k| PlantTruth {
+            seq: k,
+            stamp: stamp(k),
+            ..Default::default()
+        });
+        record(dir, "fsw_record", n, |k| crate::record_types::FswRecord {
+            telemetry: FswTelemetry {
+                seq: k,
+                stamp: stamp(k),
+                ..Default::default()
+            },
+            command: ActuatorCommand {
+                seq: k,
+                stamp: stamp(k),
+                ..Default::default()
+            },
+        });
+        for stem in ["fsw_health", "plant_health"] {
+            record(dir, stem, 1, |k| Health {
+                seq: k + 1,
+                ..Default::default()
+            });
+        }
+    }
+
+    /// With a ground-command record: `/zulu/ground_command` holds each command's recorded
+    /// bytes, logged at the verdict's stamp (the FSW frame it was applied at), published at
+    /// its own stamp, sequence its seq; `/zulu/ground_command_verdict` each verdict's bytes.
+    /// Without the record: neither channel, and no error.
+    #[test]
+    fn ground_commands_are_logged_at_the_frame_they_were_applied_at() {
+        let dir = std::env::temp_dir().join(format!("zulu_mcap_ground_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        bus_records(&dir, 5);
+        let without = write_mcap(&dir).unwrap();
+        assert_eq!(without.messages.len(), 6, "{without:?}");
+        assert!(GROUND_TOPICS
+            .iter()
+            .all(|t| !without.messages.contains_key(*t)));
+
+        let row = |k: u64| GroundCommandRecord {
+            command: GroundCommand {
+                seq: 10 + k,
+                stamp: Time::from_secs_f64(0.005 * k as f64),
+                code: 1 + k as u8,
+                heading_change_rad: if k == 2 { f64::NAN } else { 0.01 },
+            },
+            verdict: GroundCommandVerdict {
+                seq: k + 1,
+                stamp: Time::from_secs_f64(0.01 * (k + 1) as f64),
+                command_seq: 10 + k,
+                command_code: 1 + k as u8,
+                code: (k % 2) as u8,
+            },
+        };
+        record(&dir, crate::record_csv::GROUND_COMMANDS_STEM, 3, row);
+        let report = write_mcap(&dir).unwrap();
+        assert_eq!(report.messages[GROUND_TOPICS[0]], 3);
+        assert_eq!(report.messages[GROUND_TOPICS[1]], 3);
+        let bytes = std::fs::read(dir.join("flight.mcap")).unwrap();
+        let (mut commands, mut verdicts) = (0, 0);
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            match m.channel.topic.as_str() {
+                "/zulu/ground_command" => {
+                    let r = row(m.sequence as u64 - 10);
+                    assert_eq!(
+                        m.channel.schema.as_ref().unwrap().name,
+                        "zulu_msgs/msg/GroundCommand"
+                    );
+                    assert!(m.data.as_ref() == cdr_bytes(&r.command).unwrap().as_slice());
+                    assert_eq!(m.log_time, r.verdict.stamp.as_nanos() as u64);
+                    assert_eq!(m.publish_time, r.command.stamp.as_nanos() as u64);
+                    commands += 1;
+                }
+                "/zulu/ground_command_verdict" => {
+                    let r = row(m.sequence as u64 - 1);
+                    let schema = m.channel.schema.as_ref().unwrap();
+                    assert_eq!(schema.name, "zulu_msgs/msg/GroundCommandVerdict");
+                    assert!(std::str::from_utf8(&schema.data)
+                        .unwrap()
+                        .contains("uint8 VERDICT_STALE=6"));
+                    assert!(m.data.as_ref() == cdr_bytes(&r.verdict).unwrap().as_slice());
+                    assert_eq!(m.log_time, r.verdict.stamp.as_nanos() as u64);
+                    assert_eq!(m.publish_time, m.log_time);
+                    verdicts += 1;
+                }
+                _ => {}
+            }
+        }
+        assert_eq!((commands, verdicts), (3, 3));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
