@@ -7,8 +7,12 @@ Usage: read_mcap.py FLIGHT_MCAP [RUN_DIR]
 
 With RUN_DIR (the `zulu fly` output folder), also checks the file against the run's records
 on its own: every bus topic has its channel, and each channel holds one message per row of
-the record file the process wrote when it sent them. Any missing channel or count mismatch is
-listed under "mismatches" and the exit status is 1.
+the record file the process wrote when it sent them; the ground-command channels are there
+exactly when the run has fsw_ground_commands.csv (ground commands on), one message per row.
+Any missing channel or count mismatch is listed under "mismatches" and the exit status is 1.
+
+"log_time_is_stamp": every message's publish time is its stamp, and so is its log time but on
+/zulu/ground_command, logged at the FSW time the command was applied at (its verdict's stamp).
 """
 import json
 import os
@@ -26,6 +30,15 @@ RECORDS = {
     "/zulu/fsw/health": "fsw_health.csv",
     "/zulu/plant/health": "plant_health.csv",
 }
+
+# The FSW's ground-command record (only with [ros2] ground_commands = true): one command and
+# one verdict per row; without the file, neither channel.
+GROUND_RECORDS = {
+    "/zulu/ground_command": "fsw_ground_commands.csv",
+    "/zulu/ground_command_verdict": "fsw_ground_commands.csv",
+}
+# Logged at its verdict's stamp, published at its own.
+APPLIED_AT_VERDICT = "/zulu/ground_command"
 
 
 def plain(value):
@@ -57,9 +70,19 @@ def mismatches(counts, run_dir):
             found.append(f"{topic}: no channel in the mcap ({rows} rows in {name})")
         elif counts[topic] != rows:
             found.append(f"{topic}: {counts[topic]} messages, {rows} rows in {name}")
+    for topic, name in GROUND_RECORDS.items():
+        path = os.path.join(run_dir, name)
+        if not os.path.isfile(path):
+            if topic in counts:
+                found.append(f"{topic}: {counts[topic]} messages, no record file {name}")
+            continue
+        rows = record_rows(path)
+        # A channel without messages never shows in the counts: 0 rows, 0 messages.
+        if counts.get(topic, 0) != rows:
+            found.append(f"{topic}: {counts.get(topic, 0)} messages, {rows} rows in {name}")
     for topic in counts:
-        if topic not in RECORDS:
-            found.append(f"{topic}: channel of no bus topic")
+        if topic not in RECORDS and topic not in GROUND_RECORDS:
+            found.append(f"{topic}: channel of no recorded topic")
     return found
 
 
@@ -72,7 +95,8 @@ def main(path, run_dir=None):
             counts[topic] = counts.get(topic, 0) + 1
             encodings[topic] = [schema.name, schema.encoding, channel.message_encoding]
             stamp_ns = decoded.stamp.sec * 1_000_000_000 + decoded.stamp.nanosec
-            stamps_ok = stamps_ok and stamp_ns == message.log_time
+            logged_at_stamp = topic == APPLIED_AT_VERDICT or message.log_time == stamp_ns
+            stamps_ok = stamps_ok and stamp_ns == message.publish_time and logged_at_stamp
             # Last = greatest (log time, sequence): messages of one stamp (a heartbeat and
             # the final one) may come in either order from a log-time-ordered reader.
             key = (message.log_time, message.sequence)

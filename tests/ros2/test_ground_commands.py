@@ -9,6 +9,10 @@ lockstep flights, sent by an rclpy "ground station" node that also forges actuat
   ground station hears passes a trigger time, take effect at the frame boundary where the FSW
   counts them accepted (and not a frame earlier: flight.csv equals the reference flight up to
   there); six malformed commands published with the first one are each rejected and counted.
+  Each command is recorded as received with its verdict and the FSW time it was applied at
+  (`fsw_ground_commands.csv`), and is in flight.mcap on `/zulu/ground_command` (logged at that
+  time) with its verdict on `/zulu/ground_command_verdict`; with ground commands off there is
+  neither the record nor the channels.
 
 Lockstep flies 50-200x faster than the wall clock, so nothing here depends on when a command
 lands: each assertion is keyed on the frame where the FSW's own counters say it applied it.
@@ -26,6 +30,7 @@ import csv
 import json
 import math
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -34,6 +39,9 @@ import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from conftest import REPO, zulu_fly
+
+sys.path.insert(0, str(REPO / "tests" / "python"))
+import read_mcap  # noqa: E402  (tests/python: the third-party mcap reader's checks)
 from test_ros2_flight import FLIGHT_TIMEOUT_S, MONITOR_TOPICS, domain_for
 from test_rust_publisher import message_class
 
@@ -45,6 +53,13 @@ PROGRESS_PERIOD_S = 0.5
 HEADING_CHANGE_RAD = math.radians(-3.0)
 CODE = {"SAFE_MODE_ENTER": 1, "SAFE_MODE_EXIT": 2, "HEADING_CHANGE": 3}
 FORGED_STAMP_S = -1000
+# zulu_msgs/msg/GroundCommandVerdict VERDICT_* values.
+VERDICT_CODE = {"ACCEPTED": 0, "NON_FINITE": 1, "UNKNOWN_CODE": 2, "OUT_OF_RANGE": 3,
+                "DUPLICATE": 4, "OUT_OF_ORDER": 5, "STALE": 6}
+# The verdict on each scripted command, in publishing order (script()).
+VERDICTS = ["ACCEPTED", "DUPLICATE", "OUT_OF_ORDER", "UNKNOWN_CODE", "NON_FINITE",
+            "OUT_OF_RANGE", "STALE", "ACCEPTED", "ACCEPTED"]
+GROUND_TOPICS = ["/zulu/ground_command", "/zulu/ground_command_verdict"]
 
 
 def script():
@@ -98,7 +113,7 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
     commands = node.create_publisher(GroundCommand, "/zulu/ground_command", qos)
     forged = node.create_publisher(ActuatorCommand, "/zulu/actuator_command", 10)
     pending = list(script())
-    seen = {"published": [], "max_subscribers": 0, "telemetry": 0, "forged": 0}
+    seen = {"published": [], "sent": [], "max_subscribers": 0, "telemetry": 0, "forged": 0}
     # Set when the FSW says its ground-command reader has matched. When ground commands are
     # disabled it never does, and no command is ever accepted: then the batches go out on
     # their triggers alone, to be ignored.
@@ -121,6 +136,8 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
             msg.stamp.sec, msg.stamp.nanosec = divmod(total_ns, 1_000_000_000)
             commands.publish(msg)
             seen["published"].append((t, seq, code))
+            seen["sent"].append({"seq": seq, "code": code, "sec": msg.stamp.sec,
+                                 "nanosec": msg.stamp.nanosec, "change": change})
 
     lock = threading.Lock()
 
@@ -243,6 +260,31 @@ def test_without_ground_commands_the_flight_is_byte_identical_to_the_reference(
     last = read_csv(out / "fsw_record.csv")[-1]
     ground = {k: v for k, v in last.items() if k.startswith("telemetry.ground_")}
     assert ground and all(float(v) == 0 for v in ground.values()), ground
+    # No inbox, no ground-command record, no ground-command channel (and the mcap was written).
+    assert not (out / "fsw_ground_commands.csv").exists()
+    assert not (out / "fsw_ground_commands.rec").exists()
+    topics = {t for t, _ in mcap_messages(out / "flight.mcap", decode=False)}
+    assert topics and not topics & set(GROUND_TOPICS), topics
+
+
+def mcap_messages(path: Path, decode=True):
+    """(topic, (schema name, log time, publish time, sequence, decoded or None)) of every
+    message of an mcap, read with the third-party mcap + mcap-ros2-support packages."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        if decode:
+            items = reader.iter_decoded_messages(topics=GROUND_TOPICS)
+        else:
+            items = ((s, c, m, None) for s, c, m in reader.iter_messages())
+        for schema, channel, message, decoded in items:
+            yield channel.topic, (schema.name, message.log_time, message.publish_time,
+                                  message.sequence, decoded)
+
+
+def stamp_ns(row, prefix) -> int:
+    return int(row[f"{prefix}.sec"]) * 1_000_000_000 + int(row[f"{prefix}.nanosec"])
 
 
 def application_rows(fsw_rows):
@@ -325,3 +367,83 @@ def test_every_malformed_ground_command_is_rejected_and_counted(commands_on):
     }, counters
     stats = json.loads((out / "fsw_stats.json").read_text())
     assert stats["peer_timeouts"] == 0, stats
+
+
+def test_each_ground_command_is_recorded_with_its_verdict_and_application_time(commands_on):
+    """fsw_ground_commands.csv: one row per scripted command, in publishing order, the command
+    exactly as the ground sent it, its verdict (code and name), the FSW time it was applied at:
+    for an accepted one, the stamp of the FSW cycle before the one its counter first shows in
+    (the frame boundary); the same time its stderr verdict line says."""
+    out, seen = commands_on
+    rows = read_csv(out / "fsw_ground_commands.csv")
+    sent = seen["sent"]
+    assert len(rows) == len(sent) == len(VERDICTS), (rows, sent)
+    fsw_rows = read_csv(out / "fsw_record.csv")
+    applied = application_rows(fsw_rows)
+    fsw_times = {stamp_ns(r, "telemetry.stamp") for r in fsw_rows}
+    said = [float(line.split(" at t = ")[1].split(" s: ")[0])
+            for line in seen["log"].splitlines() if line.startswith("fsw: ground command seq")]
+    accepted, last_t = 0, 0
+    for i, (r, s, verdict) in enumerate(zip(rows, sent, VERDICTS)):
+        assert (int(r["command.seq"]), int(r["command.code"])) == (s["seq"], s["code"]), (i, r)
+        assert (int(r["command.stamp.sec"]), int(r["command.stamp.nanosec"])) == \
+            (s["sec"], s["nanosec"]), (i, r, s)
+        change = float(r["command.heading_change_rad"])
+        assert change == s["change"] or (math.isnan(change) and math.isnan(s["change"])), (i, r)
+        assert (r["verdict_name"], int(r["verdict.code"])) == (verdict, VERDICT_CODE[verdict]), \
+            (i, r)
+        assert int(r["verdict.seq"]) == i + 1
+        assert (int(r["verdict.command_seq"]), int(r["verdict.command_code"])) == \
+            (s["seq"], s["code"])
+        command_names = {v: k for k, v in CODE.items()}
+        assert r["command_name"] == command_names.get(s["code"], "UNKNOWN"), (i, r)
+        t_ns = stamp_ns(r, "verdict.stamp")
+        assert float(r["applied_t_s"]) == t_ns * 1e-9, (i, r)
+        assert t_ns in fsw_times, f"row {i}: applied at {t_ns} ns, no FSW cycle has that time"
+        assert t_ns >= last_t, "applied out of time order"
+        assert f"{t_ns * 1e-9:.2f}" == f"{said[i]:.2f}", (i, t_ns, said[i])
+        last_t = t_ns
+        if verdict == "ACCEPTED":
+            accepted += 1
+            before = fsw_rows[applied[accepted] - 1]
+            assert t_ns == stamp_ns(before, "telemetry.stamp"), (i, t_ns, before["telemetry.seq"])
+    assert accepted == 3
+
+
+def test_flight_mcap_has_exactly_the_recorded_ground_commands_and_verdicts(commands_on):
+    """/zulu/ground_command holds each recorded command (decoded as zulu_msgs/msg/GroundCommand
+    by mcap-ros2-support), logged at the FSW time it was applied at and published at its own
+    stamp; /zulu/ground_command_verdict each verdict; and read_mcap.py's own check of the whole
+    file against the run's records finds nothing missing."""
+    out, _ = commands_on
+    rows = read_csv(out / "fsw_ground_commands.csv")
+    got = {t: [] for t in GROUND_TOPICS}
+    for topic, m in mcap_messages(out / "flight.mcap"):
+        got[topic].append(m)
+    commands, verdicts = got[GROUND_TOPICS[0]], got[GROUND_TOPICS[1]]
+    assert {m[0] for m in commands} == {"zulu_msgs/msg/GroundCommand"}
+    assert {m[0] for m in verdicts} == {"zulu_msgs/msg/GroundCommandVerdict"}
+
+    def key(seq, code, sec, nanosec, change, log_time, publish_time):
+        return (log_time, publish_time, seq, code, sec, nanosec, repr(change))
+
+    from_mcap = sorted(key(d.seq, d.code, d.stamp.sec, d.stamp.nanosec, d.heading_change_rad,
+                           log, pub) for _, log, pub, _, d in commands)
+    from_csv = sorted(key(int(r["command.seq"]), int(r["command.code"]),
+                          int(r["command.stamp.sec"]), int(r["command.stamp.nanosec"]),
+                          float(r["command.heading_change_rad"]), stamp_ns(r, "verdict.stamp"),
+                          stamp_ns(r, "command.stamp")) for r in rows)
+    assert from_mcap == from_csv
+    by_seq = {int(r["verdict.seq"]): r for r in rows}
+    assert sorted(m[3] for m in verdicts) == sorted(by_seq)
+    for _, log, pub, seq, d in verdicts:
+        r = by_seq[seq]
+        assert (d.seq, d.command_seq, d.command_code, d.code) == (
+            int(r["verdict.seq"]), int(r["verdict.command_seq"]),
+            int(r["verdict.command_code"]), int(r["verdict.code"]))
+        assert log == pub == d.stamp.sec * 1_000_000_000 + d.stamp.nanosec == \
+            stamp_ns(r, "verdict.stamp")
+    counts = {}
+    for topic, _ in mcap_messages(out / "flight.mcap", decode=False):
+        counts[topic] = counts.get(topic, 0) + 1
+    assert read_mcap.mismatches(counts, str(out)) == [], counts
