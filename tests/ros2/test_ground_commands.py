@@ -398,7 +398,9 @@ def test_each_ground_command_is_recorded_with_its_verdict_and_application_time(c
         command_names = {v: k for k, v in CODE.items()}
         assert r["command_name"] == command_names.get(s["code"], "UNKNOWN"), (i, r)
         t_ns = stamp_ns(r, "verdict.stamp")
-        assert float(r["applied_t_s"]) == t_ns * 1e-9, (i, r)
+        # zulu_msgs::Time::as_secs_f64: sec + nanosec * 1e-9.
+        assert float(r["applied_t_s"]) == \
+            int(r["verdict.stamp.sec"]) + int(r["verdict.stamp.nanosec"]) * 1e-9, (i, r)
         assert t_ns in fsw_times, f"row {i}: applied at {t_ns} ns, no FSW cycle has that time"
         assert t_ns >= last_t, "applied out of time order"
         assert f"{t_ns * 1e-9:.2f}" == f"{said[i]:.2f}", (i, t_ns, said[i])
