@@ -191,8 +191,13 @@ pub fn fly<F: FswSection, P: Section>(
     let mut terminated = false;
     let mut interrupted = false;
     let mut killed = false;
+    let exits = crate::exit_watch::ExitWatch::new(&[&plant, &fsw]);
     while plant_st.is_none() || fsw_st.is_none() {
-        std::thread::sleep(Duration::from_millis(2));
+        // Woken by an exit (or Ctrl-C); the grace timers below need no finer resolution.
+        exits.wait(
+            &[plant_st.is_none(), fsw_st.is_none()],
+            Duration::from_millis(50),
+        );
         if plant_st.is_none() {
             plant_st = plant
                 .try_wait()

@@ -1,6 +1,7 @@
 //! The Zulu SIL/HIL harness: launch configs, run records, and the `zulu` launcher.
 
 pub mod config;
+pub mod exit_watch;
 pub mod flight;
 pub mod launcher;
 pub mod output;

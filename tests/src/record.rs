@@ -59,6 +59,12 @@ pub fn columns<T: Serialize>(msg: &T) -> (Vec<String>, Vec<String>) {
     (names, vals)
 }
 
+/// How long a recorder with nothing to write waits before it looks again. Each wake-up takes
+/// a CPU from one of the two loops for a context switch, so it batches: at lockstep speed
+/// (~6 us per frame) 4 ms is ~700 rows, a sixth of the queue; `finish` and a full lossless
+/// queue wake it at once.
+const RECORDER_IDLE_WAIT: std::time::Duration = std::time::Duration::from_millis(4);
+
 /// The producer side of a record file, owned by a process's loop: the loop pushes the row
 /// struct into a bounded lock-free queue; the recorder thread CDR-encodes it into the binary
 /// record file (`record_file.rs`). The CSV text is made on the ground (`record_csv.rs`).
@@ -100,7 +106,7 @@ impl<T: RecordRow> RecordSink<T> {
                         if rx.is_abandoned() && rx.is_empty() {
                             break;
                         }
-                        std::thread::sleep(std::time::Duration::from_millis(1));
+                        std::thread::park_timeout(RECORDER_IDLE_WAIT);
                     }
                 }
                 out.flush()?;
@@ -123,6 +129,10 @@ impl<T: RecordRow> RecordSink<T> {
                 Ok(()) => return true,
                 Err(rtrb::PushError::Full(back)) if self.lossless => {
                     msg = back;
+                    // Lockstep only (real time drops instead): the writer may be idle-waiting.
+                    if let Some(w) = &self.writer {
+                        w.thread().unpark();
+                    }
                     std::thread::yield_now();
                 }
                 Err(rtrb::PushError::Full(_)) => {
@@ -144,9 +154,13 @@ impl<T: RecordRow> RecordSink<T> {
         let path = self.path.clone();
         drop(self);
         match writer {
-            Some(w) => w.join().map_err(|_| {
-                std::io::Error::other(format!("recorder of {} panicked", path.display()))
-            })?,
+            Some(w) => {
+                // The queue is closed: wake the writer from its idle wait to drain it.
+                w.thread().unpark();
+                w.join().map_err(|_| {
+                    std::io::Error::other(format!("recorder of {} panicked", path.display()))
+                })?
+            }
             None => Ok(0),
         }
     }

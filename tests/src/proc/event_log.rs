@@ -14,6 +14,11 @@ pub fn say(line: &str) {
     let _ = std::io::stderr().lock().write_all(buf.as_bytes());
 }
 
+/// How long the printer with nothing to print waits before it looks again: its lines
+/// (progress, warnings) can be that late, and it wakes a CPU of the loops less often;
+/// `finish` wakes it at once.
+const PRINTER_IDLE_WAIT: std::time::Duration = std::time::Duration::from_millis(10);
+
 /// The loop's side of the stderr printer.
 pub struct EventLog {
     tx: rtrb::Producer<String>,
@@ -30,7 +35,7 @@ impl EventLog {
                 match rx.pop() {
                     Ok(line) => say(&line),
                     Err(_) if rx.is_abandoned() => break,
-                    Err(_) => std::thread::sleep(std::time::Duration::from_millis(2)),
+                    Err(_) => std::thread::park_timeout(PRINTER_IDLE_WAIT),
                 }
             })?;
         Ok(Self {
@@ -57,6 +62,7 @@ impl EventLog {
         let printer = self.printer.take();
         drop(self);
         if let Some(p) = printer {
+            p.thread().unpark();
             let _ = p.join();
         }
     }
