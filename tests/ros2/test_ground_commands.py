@@ -90,11 +90,6 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
         # Rates rclpy keeps up with at lockstep speed (telemetry confirms each batch).
         keys += ["ros2.monitor_wait_s=20", "ros2.telemetry_rate_hz=5"]
         keys += [f"ros2.{k}_rate_hz=1" for k in ("truth", "imu", "clock")]
-        # The loops busy-poll at nice -10 by default (cores.lockstep_nice): beside them on two
-        # cores the rclpy ground station (nice 0) heard the flight's time too late to publish
-        # every batch in 2 of 4 runs at load 6-7; at nice 0 it keeps up (the flight itself is
-        # the same: lockstep).
-        keys += ["cores.lockstep_nice=0"]
     cmd = zulu_fly(zulu, config, out, keys + list(sets))
     if not ground_station:
         run = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

@@ -52,7 +52,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
     let lc = LoopConfig::new(&cfg, Role::Fsw, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
     if cfg.run.mode == Mode::Lockstep {
-        if let Err(w) = set_lockstep_nice(cfg.cores.lockstep_nice) {
+        if let Err(w) = set_lockstep_nice(lc.lockstep_nice) {
             zulu::proc::say(&format!("fsw: warning: {w}"));
         }
     }

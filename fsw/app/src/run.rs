@@ -189,19 +189,17 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
             Mode::Lockstep => {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
-                let w = poll_until(deadline, lc.loops_may_share_cpu, || {
-                    match sensors.try_recv() {
-                        Ok(Some(f)) => Some(Wake::Frame(f)),
-                        Ok(None) => {
-                            empty_polls += 1;
-                            (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
-                                && plant_finished(&mut plant_health))
-                            .then_some(Wake::PlantFinished)
-                        }
-                        Err(e) => {
-                            bus_err = Some(e.to_string());
-                            Some(Wake::PlantFinished)
-                        }
+                let w = poll_until(deadline, lc.lockstep_yield, || match sensors.try_recv() {
+                    Ok(Some(f)) => Some(Wake::Frame(f)),
+                    Ok(None) => {
+                        empty_polls += 1;
+                        (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
+                            && plant_finished(&mut plant_health))
+                        .then_some(Wake::PlantFinished)
+                    }
+                    Err(e) => {
+                        bus_err = Some(e.to_string());
+                        Some(Wake::PlantFinished)
                     }
                 });
                 if let Some(e) = bus_err {

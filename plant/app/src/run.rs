@@ -206,7 +206,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) = poll_until(deadline, lc.loops_may_share_cpu, || take(&mut stats)) {
+                if let Some(c) = poll_until(deadline, lc.lockstep_yield, || take(&mut stats)) {
                     break Some(c);
                 }
                 if stop_requested() || bus_err.borrow().is_some() {

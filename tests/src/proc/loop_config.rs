@@ -1,6 +1,8 @@
 //! The part of a launch config a process loop needs, in the units the loop works in.
 
-use crate::config::{CoresConfig, FswSection, LaunchConfig, Mode, Section};
+use crate::config::{
+    CoresConfig, FswSection, LaunchConfig, Mode, Ros2Config, RunConfig, Section, Transport,
+};
 
 /// Which process a loop config is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,9 +42,11 @@ pub struct LoopConfig {
     /// How long a real-time wait for the peer busy-spins before it naps between polls (ns).
     pub poll_spin_ns: u64,
     pub core: i32,
-    /// The plant's and the FSW's loops may run on one CPU: a lockstep wait then yields now
-    /// and then, or the peer would get the CPU only when the scheduler preempts the waiter.
-    pub loops_may_share_cpu: bool,
+    /// A lockstep wait yields the CPU now and then ([`lockstep_yields`]): when the two loops
+    /// may share one CPU, or when ROS 2 runs in the flight.
+    pub lockstep_yield: bool,
+    /// Lockstep: the nice value the process runs at ([`lockstep_nice`]; 0: as started).
+    pub lockstep_nice: i32,
     pub sched_fifo: bool,
     pub fifo_priority: i32,
     pub mlockall: bool,
@@ -89,10 +93,12 @@ impl LoopConfig {
                 Role::Fsw => cfg.cores.fsw_core,
                 Role::Plant => cfg.cores.plant_core,
             },
-            loops_may_share_cpu: loops_may_share_cpu(
+            lockstep_yield: lockstep_yields(
                 &cfg.cores,
                 std::thread::available_parallelism().map_or(1, |n| n.get()),
+                ros2_in_run(&cfg.run, &cfg.ros2),
             ),
+            lockstep_nice: lockstep_nice(&cfg.cores, ros2_in_run(&cfg.run, &cfg.ros2)),
             sched_fifo: cfg.cores.sched_fifo,
             fifo_priority: cfg.cores.fifo_priority,
             mlockall: cfg.cores.mlockall,
@@ -108,6 +114,36 @@ impl LoopConfig {
 /// Unpinned loops on two or more CPUs are spread by the scheduler's load balancing.
 pub fn loops_may_share_cpu(cores: &CoresConfig, cpus: usize) -> bool {
     cpus < 2 || (cores.fsw_core >= 0 && cores.fsw_core == cores.plant_core)
+}
+
+/// Whether ROS 2 runs in the flight: the bus is ROS 2, or a process has a ROS 2 side beside
+/// its iceoryx2 loop (`[ros2] monitor`, the FSW's `[ros2] ground_commands`). Then threads
+/// other than the two loops carry the flight (the DDS threads that deliver every bus sample
+/// on a ROS 2 bus, the ROS 2 sides) and other processes watch it (rclpy, ros2 tools, a
+/// ground station), and the loops must leave them CPU time.
+pub fn ros2_in_run(run: &RunConfig, ros2: &Ros2Config) -> bool {
+    run.transport == Transport::Ros2 || ros2.monitor || ros2.ground_commands
+}
+
+/// Whether a lockstep wait yields the CPU every 64 polls. It must when the loops may share a
+/// CPU (the peer runs only when this one lets it) and when ROS 2 runs in the flight (measured
+/// on two cores: two loops spinning without a yield starved the DDS threads of a ROS 2-bus
+/// flight until its reliable send window filled, and an rclpy monitor received only the
+/// first 150-250 s of a 316 s flight). Otherwise never: a yield hands the CPU to any other
+/// runnable thread for its whole time slice (see `poll_until`).
+pub fn lockstep_yields(cores: &CoresConfig, cpus: usize, ros2_in_run: bool) -> bool {
+    loops_may_share_cpu(cores, cpus) || ros2_in_run
+}
+
+/// The nice value a lockstep process runs at: `[cores] lockstep_nice`, except when ROS 2
+/// runs in the flight (0: as started), for the threads and processes [`ros2_in_run`] names,
+/// which run at the inherited nice and would get a tenth of the loops' weight at -10.
+pub fn lockstep_nice(cores: &CoresConfig, ros2_in_run: bool) -> i32 {
+    if ros2_in_run {
+        0
+    } else {
+        cores.lockstep_nice
+    }
 }
 
 impl LoopConfig {
@@ -148,5 +184,33 @@ mod tests {
         assert!(!loops_may_share_cpu(&cores(-1, -1), 2), "unpinned, spread");
         assert!(!loops_may_share_cpu(&cores(-1, 0), 4));
         assert!(loops_may_share_cpu(&cores(-1, -1), 1));
+    }
+
+    #[test]
+    fn with_ros2_in_the_flight_the_loops_yield_and_keep_their_nice() {
+        let run = |transport| RunConfig {
+            transport,
+            ..RunConfig::default()
+        };
+        let ros2 = |monitor, ground_commands| Ros2Config {
+            monitor,
+            ground_commands,
+            ..Ros2Config::default()
+        };
+        let iox2 = run(Transport::Iceoryx2);
+        assert!(
+            !ros2_in_run(&iox2, &ros2(false, false)),
+            "the embedded bus alone"
+        );
+        assert!(ros2_in_run(&iox2, &ros2(true, false)), "the ROS 2 monitor");
+        assert!(ros2_in_run(&iox2, &ros2(false, true)), "a ground station");
+        assert!(ros2_in_run(&run(Transport::Ros2), &ros2(false, false)));
+
+        let spread = CoresConfig::default();
+        assert!(!lockstep_yields(&spread, 2, false), "iceoryx2 alone spins");
+        assert!(lockstep_yields(&spread, 2, true), "ROS 2: yields");
+        assert_eq!(lockstep_nice(&spread, false), spread.lockstep_nice);
+        assert_eq!(lockstep_nice(&spread, true), 0, "ROS 2: as started");
+        assert_ne!(spread.lockstep_nice, 0, "the default is a raised priority");
     }
 }

@@ -52,7 +52,8 @@ pub struct ProcArgs {
 /// Busy-waits until `poll` returns `Some`, a stop is requested or `deadline_ns` passes. The
 /// fast path of lockstep: no syscall while the peer answers within microseconds.
 ///
-/// `yield_cpu`: a `sched_yield` every 64 polls, for loops that may share one CPU (the peer
+/// `yield_cpu`: a `sched_yield` every 64 polls (`LoopConfig::lockstep_yield`: when ROS 2
+/// runs in the flight, whose threads need CPU time, or for loops that may share one CPU: the peer
 /// runs only when this one lets it). Otherwise never: a yield hands the CPU to any other
 /// runnable thread for its whole time slice (EEVDF moves the yielder's deadline a slice
 /// out), and with other processes busy on the machine that was a slice lost nearly every
