@@ -72,6 +72,7 @@ REALTIME_MONITOR_WAIT_S = 3.0
 FORGED_STAMP_S = -1000  # no real stamp is negative: marks the intruder's messages
 FLIGHT_TIMEOUT_S = 600.0
 RATE_TOLERANCE = 0.10
+READER_DEPTH = 40_000
 
 
 def stamp_of(msg):
@@ -106,7 +107,12 @@ class Watched:
         node = rclpy.create_node("zulu_flight_monitor", context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+        # Deep enough for a whole flight's stream of any topic (15,829 IMU samples): a lockstep
+        # flight publishes ~25,000 telemetry samples a wall second, so a reader history of
+        # 1000 was overwritten whenever this Python was descheduled for 40 ms, and a CI run
+        # lost every stage-1 telemetry sample that way (the DDS reader acknowledges what its
+        # history holds; the writer never refused one).
+        qos = QoSProfile(depth=READER_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
 
         def record(msg, info, topic):
