@@ -348,36 +348,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("zulu_mcap_sources_{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
-        record(&dir, "plant_sensors", 5, |k| SensorFrame {
-            seq: k,
-            stamp: stamp(k),
-            ..Default::default()
-        });
-        record(&dir, "plant_truth", 5, |k| PlantTruth {
-            seq: k,
-            stamp: stamp(k),
-            ..Default::default()
-        });
-        record(&dir, "fsw_record", 5, |k| crate::record_types::FswRecord {
-            telemetry: FswTelemetry {
-                seq: k,
-                stamp: stamp(k),
-                ..Default::default()
-            },
-            command: ActuatorCommand {
-                seq: k,
-                stamp: stamp(k),
-                ..Default::default()
-            },
-        });
-        for stem in ["fsw_health", "plant_health"] {
-            record(&dir, stem, 2, |k| Health {
-                seq: k + 1,
-                stamp: stamp(5 * k),
-                ..Default::default()
-            });
-        }
+        bus_records(&dir, 5, 2);
         let report = write_mcap(&dir).unwrap();
         assert_eq!(report.messages.len(), 6, "{report:?}");
         for t in Topic::BUS {
@@ -484,8 +455,9 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// The bus records every run has, `n` rows each.
-    fn bus_records(dir: &Path, n: u64) {
+    /// The bus records every run has, `n` rows each and `heartbeats` heartbeats per process
+    /// (every 5th frame).
+    fn bus_records(dir: &Path, n: u64, heartbeats: u64) {
         let stamp = |k: u64| Time::from_secs_f64(k as f64 * 0.01);
         record(dir, "plant_sensors", n, |k| SensorFrame {
             seq: k,
@@ -510,8 +482,9 @@ mod tests {
             },
         });
         for stem in ["fsw_health", "plant_health"] {
-            record(dir, stem, 1, |k| Health {
+            record(dir, stem, heartbeats, |k| Health {
                 seq: k + 1,
+                stamp: stamp(5 * k),
                 ..Default::default()
             });
         }
@@ -526,7 +499,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("zulu_mcap_ground_{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        bus_records(&dir, 5);
+        bus_records(&dir, 5, 1);
         let without = write_mcap(&dir).unwrap();
         assert_eq!(without.messages.len(), 6, "{without:?}");
         assert!(GROUND_TOPICS
