@@ -116,20 +116,15 @@ pub fn fly<F: FswSection, P: Section>(
         "flight.csv",
         "summary.json",
         "timing.json",
-        "plant_truth.csv",
-        "plant_sensors.csv",
-        "plant_health.csv",
-        "fsw_record.csv",
-        "fsw_health.csv",
-        "fsw_timing.csv",
         "flight.mcap",
-        "plant_timing.csv",
         "plant_stats.json",
         "fsw_stats.json",
     ] {
         let _ = std::fs::remove_file(out.join(stale));
     }
-    crate::record_csv::remove_binary_records(&out);
+    // Every record of an earlier run in `out`, binary and CSV (a ground-command record left
+    // by a run with ground commands would otherwise outlive a run without them).
+    crate::record_csv::remove_run_records(&out);
     let resolved = out.join("config.toml");
     std::fs::write(&resolved, cfg.to_toml())
         .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", resolved.display())))?;

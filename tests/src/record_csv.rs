@@ -203,6 +203,14 @@ pub fn remove_binary_records(dir: &Path) {
     }
 }
 
+/// Removes every record file of `dir`, binary and CSV: what an earlier run left there.
+pub fn remove_run_records(dir: &Path) {
+    remove_binary_records(dir);
+    for k in RECORDS {
+        let _ = std::fs::remove_file(k.csv(dir));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,6 +255,25 @@ mod tests {
     /// Messages -> RecordSink -> binary file -> decode -> CSV gives, byte for byte, the text
     /// the old `write_row` recorder wrote for the same messages: a single-message row with
     /// random float bits, and the FSW's two-message row.
+    #[test]
+    fn an_earlier_runs_records_are_all_removed_binary_and_csv() {
+        let d = tmp("stale");
+        for k in RECORDS {
+            std::fs::write(k.binary(&d), b"old").unwrap();
+            std::fs::write(k.csv(&d), b"old").unwrap();
+        }
+        std::fs::write(d.join("flight.csv"), b"kept").unwrap();
+        remove_run_records(&d);
+        for k in RECORDS {
+            assert!(!k.binary(&d).exists() && !k.csv(&d).exists(), "{}", k.stem);
+        }
+        assert!(
+            d.join("flight.csv").exists(),
+            "only record files are removed"
+        );
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
     #[test]
     fn round_trip_csv_is_byte_identical_to_write_row() {
         let d = tmp("round_trip");
