@@ -7,7 +7,7 @@ use zulu::config::Mode;
 use zulu::proc::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
     sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
-    PeerStats, PeerWatch, RtStatus,
+    PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 pub use zulu::record_types::FswRecord;
@@ -44,9 +44,6 @@ pub struct FswStats {
     pub end_reason: String,
     pub rt: RtStatus,
 }
-
-/// Real time: the poll period of a wait for the sensor frame once its spin is over.
-const NAP_NS: u64 = 50_000;
 
 /// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
 /// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
@@ -216,7 +213,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 sleep_until_ns(release_ns, stop_requested);
                 woke_ns = monotonic_ns();
                 let spin_until = lc.frame_release_ns(k) + lc.poll_spin_ns;
-                let got = poll_rt(spin_until, lc.command_due_ns(k), NAP_NS, || {
+                let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
                     // Frame k or newer, the newest; older ones are skipped and counted: a
                     // frame before k was due back at the plant before this release, so
                     // answering it would only be a late command.

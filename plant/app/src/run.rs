@@ -7,7 +7,7 @@ use zulu::config::Mode;
 use zulu::proc::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
     sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
-    PeerStats, PeerWatch, RtStatus,
+    PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 use zulu::record_types::PlantTiming;
@@ -43,9 +43,6 @@ pub struct PlantStats {
     pub monitor_dropped: u64,
     pub rt: RtStatus,
 }
-
-/// Real time: the poll period of a wait for the command once its spin is over.
-const NAP_NS: u64 = 50_000;
 
 fn bus(e: BusError) -> String {
     e.to_string()
@@ -230,7 +227,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 // The FSW is already waiting on this frame: poll for its answer right away
                 // (spin, then naps), up to the time the command is due.
                 let spin_until = published_ns + lc.poll_spin_ns;
-                let got = poll_rt(spin_until, lc.command_due_ns(k), NAP_NS, || {
+                let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
                     take(&mut stats)
                 });
                 if got.is_none() {

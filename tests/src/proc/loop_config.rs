@@ -76,6 +76,7 @@ impl LoopConfig {
         } else {
             epoch_ns
         };
+        let ros2 = ros2_in_run(&cfg.run, &cfg.ros2);
         Self {
             mode: cfg.run.mode,
             frame_dt_s,
@@ -96,9 +97,9 @@ impl LoopConfig {
             lockstep_yield: lockstep_yields(
                 &cfg.cores,
                 std::thread::available_parallelism().map_or(1, |n| n.get()),
-                ros2_in_run(&cfg.run, &cfg.ros2),
+                ros2,
             ),
-            lockstep_nice: lockstep_nice(&cfg.cores, ros2_in_run(&cfg.run, &cfg.ros2)),
+            lockstep_nice: lockstep_nice(&cfg.cores, ros2),
             sched_fifo: cfg.cores.sched_fifo,
             fifo_priority: cfg.cores.fifo_priority,
             mlockall: cfg.cores.mlockall,

@@ -96,6 +96,10 @@ pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option
     poll_rt(spin_until_ns, deadline_ns, HANDSHAKE_NAP_NS, poll)
 }
 
+/// Real time: the poll period of a process's wait for its peer's message once the spin is
+/// over (the FSW's for the sensor frame, the plant's for the command): [`poll_rt`]'s `nap_ns`.
+pub const RT_PEER_NAP_NS: u64 = 50_000;
+
 /// Real-time wait for a peer's message: busy-polls (no syscall, so a message is seen within
 /// a poll's time of its arrival) until `spin_until_ns`, then polls every `nap_ns` with an
 /// absolute sleep, until `poll` returns `Some`, a stop is requested or `deadline_ns` passes.
