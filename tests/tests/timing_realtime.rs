@@ -47,6 +47,25 @@ fn fly_realtime_for(duration_s: f64, out: &Path, sets: &[String]) -> Output {
     common::fly(&common::config("realtime_iox2.toml"), out, &all)
 }
 
+/// Flies the real-time config for `duration_s` with a 15 ms stall injected into the FSW at
+/// `stall_at_s`; the flight must fail its budgets. Returns its stderr.
+fn fly_stalled(duration_s: f64, stall_at_s: f64, out: &Path) -> String {
+    let o = fly_realtime_for(
+        duration_s,
+        out,
+        &[
+            format!("timing.inject_stall_at_s={stall_at_s}"),
+            "timing.inject_stall_ms=15".to_string(),
+        ],
+    );
+    let err = stderr(&o);
+    assert!(
+        !o.status.success(),
+        "a 15 ms stall passed the budgets: {err}"
+    );
+    err
+}
+
 fn timing_json(out: &Path) -> serde_json::Value {
     let p = out.join("timing.json");
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
@@ -174,19 +193,7 @@ fn a_short_realtime_flight_with_a_stall_records_the_stall_as_a_miss_and_fails_th
     let _cores = CORES.lock().unwrap_or_else(|e| e.into_inner());
     let out = out_dir("ci_stall");
     let stall_at_s = 3.0;
-    let o = fly_realtime_for(
-        6.0,
-        &out,
-        &[
-            format!("timing.inject_stall_at_s={stall_at_s}"),
-            "timing.inject_stall_ms=15".to_string(),
-        ],
-    );
-    let err = stderr(&o);
-    assert!(
-        !o.status.success(),
-        "a 15 ms stall passed the budgets: {err}"
-    );
+    let err = fly_stalled(6.0, stall_at_s, &out);
     let t = timing_json(&out);
     assert_timing_json_complete(&t, &out);
 
@@ -339,18 +346,7 @@ fn an_injected_15_ms_stall_is_exactly_one_deadline_miss_counted_and_reported() {
     let _cores = CORES.lock().unwrap_or_else(|e| e.into_inner());
     let out = out_dir("stall");
     let stall_at_s = 10.0;
-    let o = fly_realtime(
-        &out,
-        &[
-            format!("timing.inject_stall_at_s={stall_at_s}"),
-            "timing.inject_stall_ms=15".to_string(),
-        ],
-    );
-    let err = stderr(&o);
-    assert!(
-        !o.status.success(),
-        "a 15 ms stall passed the budgets: {err}"
-    );
+    let err = fly_stalled(DURATION_S, stall_at_s, &out);
     assert!(
         err.contains("deadline misses: 1 > allowed 0 (over by 1)"),
         "the miss is not reported with its excess: {err}"
