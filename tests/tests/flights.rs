@@ -278,8 +278,11 @@ fn a_restarted_fsw_is_picked_up_again() {
     let (out1, out2) = (dir.join("fsw1"), dir.join("fsw2"));
     std::fs::create_dir_all(&out1).unwrap();
     std::fs::create_dir_all(&out2).unwrap();
+    // Long enough that the plant cannot finish before the kill: at lockstep speed a simulated
+    // second takes ~1 ms, and the plant's progress line reaches stderr up to the event log's
+    // idle wait (10 ms) late; a 12 s flight was often over by the time `t = 4.00` was read.
     let sets: Vec<String> = [
-        "run.duration_s=12",
+        "run.duration_s=120",
         "run.lockstep_frame_timeout_ms=30",
         "run.progress_period_s=4",
         "cores.fsw_core=-1",
@@ -353,7 +356,7 @@ fn a_restarted_fsw_is_picked_up_again() {
             .unwrap();
     assert_eq!(stats["peer_timeouts"], 1, "{stats}");
     assert_eq!(stats["peer_recoveries"], 1, "{stats}");
-    assert_eq!(stats["frames"], 1200, "the whole flight was flown: {stats}");
+    assert_eq!(stats["frames"], 12000, "the whole flight was flown: {stats}");
     assert_eq!(
         stats["held_frames"], 0,
         "lockstep never integrates without an answer: {stats}"
