@@ -356,7 +356,10 @@ fn a_restarted_fsw_is_picked_up_again() {
             .unwrap();
     assert_eq!(stats["peer_timeouts"], 1, "{stats}");
     assert_eq!(stats["peer_recoveries"], 1, "{stats}");
-    assert_eq!(stats["frames"], 12000, "the whole flight was flown: {stats}");
+    assert_eq!(
+        stats["frames"], 12000,
+        "the whole flight was flown: {stats}"
+    );
     assert_eq!(
         stats["held_frames"], 0,
         "lockstep never integrates without an answer: {stats}"
