@@ -220,7 +220,7 @@ def num(row, key) -> float:
 
 
 def domain(offset: int) -> int:
-    """A domain of its own per flight, away from test_ros2_flight's (offsets 7, 11, 15)."""
+    """A domain of its own per flight, away from test_ros2_flight's (offsets 7, 9, 11, 13, 15)."""
     return domain_for(offset)
 
 

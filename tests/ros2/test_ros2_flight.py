@@ -19,6 +19,10 @@ its configured rate +/- 10% in sim time, from the stamps (lockstep flies ~50-150
 real time). The real-time flight checks the wall-clock receive rate of every topic at the
 documented default rates, +/- 10%. The intruder changes nothing: the ROS 2 flight's
 flight.csv is byte-identical to the iceoryx2 one.
+
+A lockstep flight is flown again (once, saying so) if the monitor received fewer samples of a
+topic than the processes say they published (`lockstep_watched`: a descheduled Python monitor
+loses samples of a stream that fast; docs/ros2.md).
 """
 
 import csv
@@ -178,6 +182,13 @@ class Watched:
         print(f"{config}: flight {self.wall_s:.1f} s wall, received "
               f"{ {t: len(v) for t, v in self.got.items()} }")
         self.config = tomllib.loads((out / "config.toml").read_text())
+        self.published = side_published(self.flight.stdout)
+
+    def lost(self) -> dict:
+        """Monitoring topics of which this monitor received fewer samples than the processes'
+        ROS 2 sides say they published: topic -> (received, published)."""
+        return {t: (len(self.got[t]), n) for t, n in self.published.items()
+                if t in self.got and len(self.got[t]) < n}
 
     def _intruder(self, rclpy, context, executor, message_class):
         """Plausible-looking commands (right seq range, cutoff, full gimbal) and frames that
@@ -237,6 +248,19 @@ class Watched:
         return {k: v for k, v in rates.items() if k.split(" ")[0] in self.topics}
 
 
+def side_published(stdout: str) -> dict:
+    """What the ROS 2 sides published, by topic, summed over both processes (each says it on
+    one line: "fsw: ROS 2 side published /zulu/fsw_telemetry 7915, /diagnostics 3167 (...)")."""
+    published = {}
+    for line in stdout.splitlines():
+        _, found, rest = line.partition("ROS 2 side published ")
+        if found:
+            for item in rest.split(" (")[0].split(", "):
+                topic, _, n = item.rpartition(" ")
+                published[topic] = published.get(topic, 0) + int(n)
+    return published
+
+
 def domain_for(offset: int) -> int:
     """A domain per flight, away from the publisher fixture's (conftest.own_domain_id)."""
     return (own_domain_id() + offset - 210) % 23 + 210
@@ -248,17 +272,45 @@ _flights = {}
 def flight(kind: str, zulu, tmp_path_factory) -> Watched:
     """Each flight once per module (the tests share them)."""
     if kind not in _flights:
-        out = tmp_path_factory.mktemp(kind)
-        if kind == "ros2_bus":
-            w = Watched(zulu, "nominal_ros2.toml", LOCKSTEP_RATES, out, domain_for(7),
-                        {**BUS_TOPICS, **MONITOR_TOPICS}, intruder=True)
-        elif kind == "iox2_monitor":
-            w = Watched(zulu, "nominal_iox2.toml", ["ros2.monitor=true", *LOCKSTEP_RATES], out,
-                        domain_for(11), MONITOR_TOPICS, intruder=False)
+        if kind == "realtime":
+            _flights[kind] = realtime_watched(zulu, tmp_path_factory)
         else:
-            w = realtime_watched(zulu, tmp_path_factory)
-        _flights[kind] = w
+            _flights[kind] = lockstep_watched(kind, zulu, tmp_path_factory)
     return _flights[kind]
+
+
+def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
+    """A lockstep flight, flown a second time (and said so) if this monitor received fewer
+    samples of a topic than the flight published. A lockstep flight publishes ~25,000
+    monitoring samples a wall second; when this shared 2-core VM deschedules the Python
+    monitor (its DDS threads too) for tens of ms at the start or in the middle, RustDDS's
+    reliable stream to it loses samples for good: a contiguous gap at the start (the reader
+    matched the writer after the writer matched the reader), or the end of a high-rate stream
+    (measured: a 0.4 s SIGSTOP of the monitor mid-flight ends /zulu/imu at t = 29 s while
+    10 Hz topics arrive whole; in real time the same stall loses nothing). That is the
+    monitor's loss, not the flight's: what the processes published is checked against what
+    arrived. A flight that publishes the wrong samples publishes them both times."""
+    # Second attempts in domains of their own (offsets 9, 13: unused elsewhere).
+    if kind == "ros2_bus":
+        config, sets, offsets = "nominal_ros2.toml", LOCKSTEP_RATES, (7, 9)
+        topics, intruder = {**BUS_TOPICS, **MONITOR_TOPICS}, True
+    else:
+        config, sets, offsets = ("nominal_iox2.toml", ["ros2.monitor=true", *LOCKSTEP_RATES],
+                                 (11, 13))
+        topics, intruder = MONITOR_TOPICS, False
+    lost = {}
+    for attempt, offset in enumerate(offsets):
+        out = tmp_path_factory.mktemp(f"{kind}{attempt}")
+        w = Watched(zulu, config, sets, out, domain_for(offset), topics, intruder=intruder)
+        assert w.published, f"{config}: no ROS 2 side said what it published:\n" \
+            f"{w.flight.stdout[-2000:]}"
+        if not w.lost():
+            break
+        lost[attempt] = w.lost()
+    if lost:
+        print(f"{config}: the monitor lost samples (received, published): {lost}; "
+              f"{'flown again' if 1 not in lost else 'lost them twice'}")
+    return w
 
 
 def realtime_watched(zulu, tmp_path_factory) -> Watched:
@@ -465,7 +517,8 @@ def test_every_topic_comes_at_its_configured_rate_in_sim_time(watched_flight):
         elif max(stamps) - min(stamps) < 0.9 * last_t:
             bad[name] = (*report[name], "span", (max(stamps) - min(stamps)) / 1e9)
     print(f"sim-time rates (want, got, n): {report}")
-    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}"
+    assert not bad, f"off rate (want Hz, got Hz, samples): {bad}; published by the ROS 2 " \
+        f"sides: {watched_flight.published}"
 
 
 @pytest.mark.skipif(os.environ.get("ZULU_REALTIME_TESTS") != "1",
