@@ -29,6 +29,8 @@
 //!
 //! Everything is allocation-free and branch-light: this runs in every RK4 substep.
 
+use std::sync::LazyLock;
+
 /// Atmospheric state at one altitude, seed units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Atmosphere {
@@ -321,53 +323,77 @@ pub fn upper_temperature_k(z_km: f64) -> f64 {
 fn upper_atmosphere(z_m: f64) -> (f64, f64, f64, f64) {
     let z_km = z_m / 1000.0;
     let t_k = upper_temperature_k(z_km.min(1000.0));
-    let rho = log_pchip(&UPPER_DENSITY, z_km);
-    let p = log_pchip(&UPPER_PRESSURE, z_km);
+    let rho = UPPER_DENSITY_CURVE.at(z_km);
+    let p = UPPER_PRESSURE_CURVE.at(z_km);
     let a = (GAMMA_AIR * RSTAR_J_KMOL_K * t_k / M0_KG_KMOL).sqrt();
     (t_k, p, rho, a)
 }
 
+/// The Table I curves above 86 km, in ln, with their node slopes: built once, on first use
+/// (the natural logs and slopes of constant tables; computing them on every call was 12 `ln`
+/// per curve per RK4 stage, a tenth of a whole flight's instructions).
+static UPPER_DENSITY_CURVE: LazyLock<LogPchip<25>> =
+    LazyLock::new(|| LogPchip::new(&UPPER_DENSITY));
+static UPPER_PRESSURE_CURVE: LazyLock<LogPchip<20>> =
+    LazyLock::new(|| LogPchip::new(&UPPER_PRESSURE));
+
 /// Monotone piecewise-cubic Hermite interpolation (Fritsch-Carlson slopes, Fritsch-Butland
-/// harmonic form) of ln(q) over the table's nodes, evaluated at `x`. Beyond the last node the
-/// last segment's log-slope is continued (exponential decay with its scale height). The
-/// slopes are computed from the neighbouring nodes on each call: no state, no allocation.
-fn log_pchip<const N: usize>(table: &[(f64, f64); N], x: f64) -> f64 {
-    let ln = |i: usize| table[i].1.ln();
-    let secant = |i: usize| (ln(i + 1) - ln(i)) / (table[i + 1].0 - table[i].0);
-    if x >= table[N - 1].0 {
-        return (ln(N - 1) + secant(N - 2) * (x - table[N - 1].0)).exp();
+/// harmonic form) of ln(q) over a table's nodes. Beyond the last node the last segment's
+/// log-slope is continued (exponential decay with its scale height). [`LogPchip::at`] is
+/// allocation-free and calls one `exp`.
+struct LogPchip<const N: usize> {
+    x: [f64; N],
+    ln_q: [f64; N],
+    /// d ln(q) / dx at each node.
+    slope: [f64; N],
+}
+
+impl<const N: usize> LogPchip<N> {
+    fn new(table: &[(f64, f64); N]) -> Self {
+        let x = table.map(|(x, _)| x);
+        let ln_q = table.map(|(_, q)| q.ln());
+        let secant = |i: usize| (ln_q[i + 1] - ln_q[i]) / (x[i + 1] - x[i]);
+        // Node slope: harmonic mean of the adjacent secants (zero at a local extremum), or
+        // the one-sided secant at the table ends.
+        let slope = std::array::from_fn(|j| {
+            if j == 0 {
+                return secant(0);
+            }
+            if j == N - 1 {
+                return secant(N - 2);
+            }
+            let (s0, s1) = (secant(j - 1), secant(j));
+            if s0 * s1 <= 0.0 {
+                return 0.0;
+            }
+            let (h0, h1) = (x[j] - x[j - 1], x[j + 1] - x[j]);
+            let (w0, w1) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+            (w0 + w1) / (w0 / s0 + w1 / s1)
+        });
+        Self { x, ln_q, slope }
     }
-    // Segment i with table[i].0 <= x < table[i+1].0 (x >= table[0].0 by the caller).
-    let mut i = 0;
-    while i + 2 < N && x >= table[i + 1].0 {
-        i += 1;
+
+    /// q at `x` (`x >= ` the first node, by the caller).
+    fn at(&self, x: f64) -> f64 {
+        let (xs, ln_q, slope) = (&self.x, &self.ln_q, &self.slope);
+        if x >= xs[N - 1] {
+            return (ln_q[N - 1] + slope[N - 1] * (x - xs[N - 1])).exp();
+        }
+        // Segment i with xs[i] <= x < xs[i+1].
+        let mut i = 0;
+        while i + 2 < N && x >= xs[i + 1] {
+            i += 1;
+        }
+        let h = xs[i + 1] - xs[i];
+        let t = (x - xs[i]) / h;
+        let (t2, t3) = (t * t, t * t * t);
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        let y = h00 * ln_q[i] + h10 * h * slope[i] + h01 * ln_q[i + 1] + h11 * h * slope[i + 1];
+        y.exp()
     }
-    // Node slope: harmonic mean of the adjacent secants (zero at a local extremum), or the
-    // one-sided secant at the table ends.
-    let node_slope = |j: usize| -> f64 {
-        if j == 0 {
-            return secant(0);
-        }
-        if j == N - 1 {
-            return secant(N - 2);
-        }
-        let (s0, s1) = (secant(j - 1), secant(j));
-        if s0 * s1 <= 0.0 {
-            return 0.0;
-        }
-        let (h0, h1) = (table[j].0 - table[j - 1].0, table[j + 1].0 - table[j].0);
-        let (w0, w1) = (2.0 * h1 + h0, h1 + 2.0 * h0);
-        (w0 + w1) / (w0 / s0 + w1 / s1)
-    };
-    let h = table[i + 1].0 - table[i].0;
-    let t = (x - table[i].0) / h;
-    let (t2, t3) = (t * t, t * t * t);
-    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-    let h10 = t3 - 2.0 * t2 + t;
-    let h01 = -2.0 * t3 + 3.0 * t2;
-    let h11 = t3 - t2;
-    let y = h00 * ln(i) + h10 * h * node_slope(i) + h01 * ln(i + 1) + h11 * h * node_slope(i + 1);
-    y.exp()
 }
 
 #[cfg(test)]
