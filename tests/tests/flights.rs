@@ -65,6 +65,54 @@ fn lockstep_flight_is_deterministic_byte_for_byte() {
     }
 }
 
+/// An FSW descheduled past the plant's watchdog (here a 1 s stall against a 100 ms watchdog)
+/// finds the frame it answered late offered again, once per watchdog period, queued behind
+/// it: it passes the copies over (counted) instead of rejecting each as a duplicate, a bad
+/// cycle, and so no safe mode; the plant never integrates a frame without its answer, so the
+/// flight is byte for byte the one without the stall.
+#[test]
+fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
+    let (calm, stalled) = (out_dir("stall_calm"), out_dir("stall_stalled"));
+    let watchdog = [
+        "run.duration_s=8",
+        "run.lockstep_frame_timeout_ms=50",
+        "run.peer_timeout_frames=2",
+    ];
+    let o = fly("nominal_iox2.toml", &calm, &watchdog);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stall = ["timing.inject_stall_at_s=5", "timing.inject_stall_ms=1000"];
+    let o = fly(
+        "nominal_iox2.toml",
+        &stalled,
+        &[&watchdog[..], &stall[..]].concat(),
+    );
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    let stats = |who: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(stalled.join(format!("{who}_stats.json"))).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let (fsw, plant) = (stats("fsw"), stats("plant"));
+    assert!(
+        plant["peer_timeouts"].as_u64().unwrap() >= 1,
+        "the stall did not outlast the watchdog: {plant}\n{err}"
+    );
+    let reoffered = fsw["frames_reoffered"].as_u64().unwrap();
+    assert!(reoffered >= 5, "copies passed over: {reoffered}\n{err}");
+    assert!(err.contains("offered again"), "{err}");
+    assert_eq!(fsw["safe_mode_entries"], 0, "{fsw}");
+    let s = summary(&stalled);
+    assert_eq!(s["rejected_frames"], 0, "{s}");
+    let (a, b) = (
+        std::fs::read(calm.join("flight.csv")).unwrap(),
+        std::fs::read(stalled.join("flight.csv")).unwrap(),
+    );
+    assert!(a == b, "the stalled flight differs from the calm one");
+    for d in [calm, stalled] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
 #[test]
 fn lockstep_processes_run_at_the_configured_nice_value() {
     // `[cores] lockstep_nice` (default -10) for both processes, recorded in their stats; 0

@@ -352,8 +352,10 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
         }
         run_fsw(&mut node, &mut Real(fsw), &lc2, &o2).unwrap()
     });
-    // A plant that sends, around frame 50, a NaN frame, a duplicate and an out-of-order frame
-    // (each answered by the FSW and refused by the plant loop), through its own publisher.
+    // A plant that sends, around frame 50, a NaN frame, a duplicate (frame 50's seq with other
+    // values) and an out-of-order frame (each answered by the FSW and refused by the plant
+    // loop), and frame 50 again bit for bit (a watchdog's re-offer: passed over, not
+    // answered), through its own publisher.
     struct Injector {
         toy: ToyPlant,
         bad: zulu_bus::iox2::Iox2Publisher<SensorFrame>,
@@ -375,10 +377,12 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
                 nan.seq += 1;
                 nan.stamp = Time::from_secs_f64((last.seq + 1) as f64 * 0.01);
                 nan.gyro_rate_rad_s[1] = f64::NAN;
+                let mut dup = last;
+                dup.nav_alt_ft += 1.0;
                 let mut old = last;
                 old.seq -= 2;
                 old.stamp = Time::from_secs_f64((last.seq - 2) as f64 * 0.01);
-                for bad in [nan, last, old] {
+                for bad in [last, nan, dup, old] {
                     self.bad.publish(&bad).unwrap();
                 }
             }
@@ -396,7 +400,11 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
         vel_ft_s: 0.0,
     };
     let ps = run_plant(&mut node, &mut Injector { toy, bad }, &lc, &out).unwrap();
-    fsw.join().unwrap();
+    let fs = fsw.join().unwrap();
+    assert_eq!(
+        fs.frames_reoffered, 1,
+        "frame 50 again, bit for bit: passed over"
+    );
     drop(node);
     prefix.remove_files();
     zulu::record_csv::convert_run_records(&out).unwrap();
