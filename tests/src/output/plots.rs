@@ -158,10 +158,10 @@ fn figures() -> Vec<Figure> {
                 vs_time(
                     "engine thrust (klbf)",
                     vec![
-                        ("engine 1 (klbf)", "thrust1_lbf", klb, BLUE_),
-                        ("engine 2 (klbf)", "thrust2_lbf", klb, GREEN_),
+                        ("engine 1, stage 1 (klbf)", "thrust1_lbf", klb, BLUE_),
+                        ("engine 2, stage 1 (klbf)", "thrust2_lbf", klb, GREEN_),
                         (
-                            "engine 3: stage 2 core / stage 3 (klbf)",
+                            "engine 3: stage 2, then stage 3 (klbf)",
                             "thrust3_lbf",
                             klb,
                             RED_,
@@ -184,17 +184,17 @@ fn figures() -> Vec<Figure> {
                 vs_time(
                     "pitch gimbal dy (deg)",
                     vec![
-                        ("dy engine 1 (deg)", "dy1_deg", 1.0, GREEN_),
-                        ("dy engine 2 (deg)", "dy2_deg", 1.0, BLUE_),
-                        ("dy engine 3 (deg)", "dy3_deg", 1.0, RED_),
+                        ("dy engine 1, stage 1 (deg)", "dy1_deg", 1.0, GREEN_),
+                        ("dy engine 2, stage 1 (deg)", "dy2_deg", 1.0, BLUE_),
+                        ("dy engine 3, stages 2 and 3 (deg)", "dy3_deg", 1.0, RED_),
                     ],
                 ),
                 vs_time(
                     "yaw gimbal dz (deg)",
                     vec![
-                        ("dz engine 1 (deg)", "dz1_deg", 1.0, GREEN_),
-                        ("dz engine 2 (deg)", "dz2_deg", 1.0, BLUE_),
-                        ("dz engine 3 (deg)", "dz3_deg", 1.0, RED_),
+                        ("dz engine 1, stage 1 (deg)", "dz1_deg", 1.0, GREEN_),
+                        ("dz engine 2, stage 1 (deg)", "dz2_deg", 1.0, BLUE_),
+                        ("dz engine 3, stages 2 and 3 (deg)", "dz3_deg", 1.0, RED_),
                     ],
                 ),
             ],
