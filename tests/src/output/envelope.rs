@@ -65,14 +65,19 @@ fn min_over(v: &[f64], r: std::ops::Range<usize>) -> f64 {
 /// Evaluates every envelope row on the run in `dir` (`flight.csv`, `fsw_record.csv`,
 /// `summary.json`).
 pub fn evaluate(dir: &Path) -> Result<Vec<EnvelopeRow>, String> {
-    let ft = FlightTable::read(&dir.join("flight.csv"))?;
+    evaluate_flight(dir, &FlightTable::read(&dir.join("flight.csv"))?)
+}
+
+/// [`evaluate`] with the run's `flight.csv` already read (`ft`); reads `summary.json` and
+/// `fsw_record.csv` from `dir`.
+pub fn evaluate_flight(dir: &Path, ft: &FlightTable) -> Result<Vec<EnvelopeRow>, String> {
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("summary.json"))
             .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?,
     )
     .map_err(|e| format!("summary.json: {e}"))?;
     let fsw = Table::read(&dir.join("fsw_record.csv"))?;
-    evaluate_tables(&ft, &fsw, &summary)
+    evaluate_tables(ft, &fsw, &summary)
 }
 
 /// [`evaluate`] on tables already read.

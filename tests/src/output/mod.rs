@@ -82,8 +82,22 @@ pub fn finish_run_outputs(dir: &Path, mcap: McapJob) -> Result<OutputReport, Str
     let _ = std::fs::remove_file(dir.join("envelope.md"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));
     let table = flight_table::FlightTable::read(&dir.join("flight.csv"))?;
-    let plots = plots::write_plots(&table, &dir.join("plots"))?;
-    let envelope_failures = match envelope::evaluate(dir) {
+    // The envelope (which also reads fsw_record.csv) beside the plots: both only read.
+    let (plots, envelope) = std::thread::scope(|scope| {
+        let envelope = std::thread::Builder::new()
+            .name("envelope".into())
+            .spawn_scoped(scope, || envelope::evaluate_flight(dir, &table));
+        let plots = plots::write_plots(&table, &dir.join("plots"));
+        let envelope = match envelope {
+            Ok(handle) => handle
+                .join()
+                .unwrap_or_else(|_| Err("the envelope thread panicked".to_string())),
+            Err(_) => envelope::evaluate_flight(dir, &table),
+        };
+        (plots, envelope)
+    });
+    let plots = plots?;
+    let envelope_failures = match envelope {
         Ok(rows) => {
             let _ = std::fs::write(dir.join("envelope.md"), envelope::markdown(&rows));
             rows.iter()
