@@ -67,9 +67,10 @@ fn lockstep_flight_is_deterministic_byte_for_byte() {
 
 /// An FSW descheduled past the plant's watchdog (here a 1 s stall against a 100 ms watchdog)
 /// finds the frame it answered late offered again, once per watchdog period, queued behind
-/// it: it passes the copies over (counted) instead of rejecting each as a duplicate, a bad
-/// cycle, and so no safe mode; the plant never integrates a frame without its answer, so the
-/// flight is byte for byte the one without the stall.
+/// it: it answers each copy again with the command it sent (counted) instead of rejecting it
+/// as a duplicate, a bad cycle, and so no safe mode; the plant passes over the repeated
+/// answers (counted) and never integrates a frame without its answer, so the flight is byte
+/// for byte the one without the stall.
 #[test]
 fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
     let (calm, stalled) = (out_dir("stall_calm"), out_dir("stall_stalled"));
@@ -100,6 +101,11 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
     let reoffered = fsw["frames_reoffered"].as_u64().unwrap();
     assert!(reoffered >= 5, "copies passed over: {reoffered}\n{err}");
     assert!(err.contains("offered again"), "{err}");
+    let repeated = plant["answers_repeated"].as_u64().unwrap();
+    assert!(
+        (1..=reoffered).contains(&repeated),
+        "repeated answers passed over by the plant: {repeated} of {reoffered}"
+    );
     assert_eq!(fsw["safe_mode_entries"], 0, "{fsw}");
     let s = summary(&stalled);
     assert_eq!(s["rejected_frames"], 0, "{s}");

@@ -26,8 +26,9 @@ pub struct FswStats {
     pub peer_timeouts: u64,
     pub peer_recoveries: u64,
     pub frames_skipped: u64,
-    /// Lockstep: frames that were, bit for bit, the frame last answered (the plant's watchdog
-    /// offers a frame again when the answer is late): not stepped, not answered again.
+    /// Lockstep: frames that were, bit for bit, the frame last stepped (the plant's watchdog
+    /// offers a frame again when the answer is late): not stepped again, answered again with
+    /// the command already sent for it.
     pub frames_reoffered: u64,
     pub overruns: u64,
     /// Real time: releases that got no cycle of their own (an overrun, a late wake-up).
@@ -170,13 +171,14 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut stall_pending = lc.inject_stall_at_s >= 0.0 && lc.inject_stall_ns > 0;
     let mut k: u64 = 0;
     let mut empty_polls: u64 = 0;
-    // Lockstep: the last frame stepped. The plant offers a frame again each watchdog period
-    // while its answer is late (so that a restarted FSW, which never saw it, picks up); an
-    // FSW that was only descheduled finds those copies queued behind the frame it answered.
-    // Stepping them would count each as a duplicate, a bad cycle, and drive a healthy FSW to
-    // safe mode; they are counted and passed over instead. Anything else with the same seq
-    // is still a duplicate.
-    let mut last_stepped: Option<SensorFrame> = None;
+    // Lockstep: the last frame stepped and the command sent for it. The plant offers a frame
+    // again each watchdog period while its answer is late (so that a restarted FSW, which
+    // never saw it, picks up); an FSW that was only descheduled finds those copies queued
+    // behind the frame it answered. Stepping them would count each as a duplicate, a bad
+    // cycle, and drive a healthy FSW to safe mode. Each copy is counted and answered again
+    // with the same command instead (the plant passes over an answer it already took, and
+    // takes it if the first was lost). Anything else with the same seq is still a duplicate.
+    let mut last_answer: Option<(SensorFrame, ActuatorCommand)> = None;
 
     let plant_finished = |h: &mut N::Sub<Health>| -> bool {
         let mut done = false;
@@ -197,15 +199,22 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
                 let w = poll_until(deadline, lc.lockstep_yield, || match sensors.try_recv() {
-                    Ok(Some(f)) if last_stepped == Some(f) => {
+                    Ok(Some(f)) if last_answer.is_some_and(|(last, _)| last == f) => {
                         stats.frames_reoffered += 1;
                         if stats.frames_reoffered == 1 {
                             log.say(format!(
-                                "fsw: frame {} offered again (the plant's watchdog: the answer was late): not stepped again",
+                                "fsw: frame {} offered again (the plant's watchdog: the answer was late): answered again, not stepped again",
                                 f.seq
                             ));
                         }
-                        None
+                        let (_, cmd) = last_answer.expect("matched above");
+                        match commands.publish(&cmd) {
+                            Ok(()) => None,
+                            Err(e) => {
+                                bus_err = Some(e.to_string());
+                                Some(Wake::PlantFinished)
+                            }
+                        }
                     }
                     Ok(Some(f)) => Some(Wake::Frame(f)),
                     Ok(None) => {
@@ -289,7 +298,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let timed = lc.mode == Mode::Realtime;
                 let step_start_ns = if timed { monotonic_ns() } else { 0 };
                 let cmd = fc.step(&frame);
-                last_stepped = Some(frame);
+                last_answer = Some((frame, cmd));
                 if timed {
                     step_ns = monotonic_ns() - step_start_ns;
                 }

@@ -354,8 +354,8 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     });
     // A plant that sends, around frame 50, a NaN frame, a duplicate (frame 50's seq with other
     // values) and an out-of-order frame (each answered by the FSW and refused by the plant
-    // loop), and frame 50 again bit for bit (a watchdog's re-offer: passed over, not
-    // answered), through its own publisher.
+    // loop), and frame 50 again bit for bit (a watchdog's re-offer: not stepped, answered
+    // again with frame 50's command, which the plant passes over), through its own publisher.
     struct Injector {
         toy: ToyPlant,
         bad: zulu_bus::iox2::Iox2Publisher<SensorFrame>,
@@ -403,7 +403,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     let fs = fsw.join().unwrap();
     assert_eq!(
         fs.frames_reoffered, 1,
-        "frame 50 again, bit for bit: passed over"
+        "frame 50 again, bit for bit: not stepped"
     );
     drop(node);
     prefix.remove_files();
@@ -414,7 +414,9 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     assert_eq!(get("telemetry.rejected_non_finite"), 1);
     assert_eq!(get("telemetry.rejected_duplicate"), 1);
     assert_eq!(get("telemetry.rejected_out_of_order"), 1);
-    // The FSW answered each bad frame; the plant refused those answers.
+    // The FSW answered each bad frame; the plant refused those answers, and passed over
+    // frame 50's answer sent again.
+    assert_eq!(ps.answers_repeated, 1);
     assert_eq!(ps.commands_accepted, 200);
     assert!(ps.rejected_total >= 3, "{:?}", ps.rejected);
 }

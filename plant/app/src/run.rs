@@ -32,6 +32,9 @@ pub struct PlantStats {
     pub late_commands: u64,
     pub peer_timeouts: u64,
     pub peer_recoveries: u64,
+    /// Answers that were, bit for bit, the command last taken (a lockstep FSW answers a
+    /// frame the watchdog offered again with the command it already sent): passed over.
+    pub answers_repeated: u64,
     pub insertion_time_s: Option<f64>,
     pub end_time_s: f64,
     pub end_reason: String,
@@ -139,6 +142,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut watch = PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, monotonic_ns());
     let mut last_cmd = ActuatorCommand::default();
     let mut last_accepted: Option<u64> = None;
+    let mut last_taken: Option<ActuatorCommand> = None;
     let mut next_progress_s = 0.0;
     let mut k: u64 = 0;
     let end_reason = loop {
@@ -189,6 +193,10 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                         return None;
                     }
                 };
+                if last_taken == Some(cmd) {
+                    stats.answers_repeated += 1;
+                    continue;
+                }
                 match check_command(&cmd, frame.seq, frame.stamp, last_accepted) {
                     Ok(()) => return Some(cmd),
                     Err(Rejection::OutOfOrder)
@@ -264,6 +272,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let cmd = match answer {
             Some(c) => {
                 last_accepted = Some(c.seq);
+                last_taken = Some(c);
                 last_cmd = c;
                 stats.commands_accepted += 1;
                 c
