@@ -220,7 +220,9 @@ def num(row, key) -> float:
 
 
 def domain(offset: int) -> int:
-    """A domain of its own per flight, away from test_ros2_flight's (offsets 7, 9, 11, 13, 15)."""
+    """A domain of its own per flight, away from test_ros2_flight's lockstep flights (offsets
+    7, 9, 11, 13). Its real-time flight's 15 and 19 (a second attempt) may meet these: the two
+    modules never fly at the same time."""
     return domain_for(offset)
 
 

@@ -182,13 +182,17 @@ class Watched:
         print(f"{config}: flight {self.wall_s:.1f} s wall, received "
               f"{ {t: len(v) for t, v in self.got.items()} }")
         self.config = tomllib.loads((out / "config.toml").read_text())
-        self.published = side_published(self.flight.stdout)
+        self.published, self.side_losses = side_published(self.flight.stdout)
 
     def lost(self) -> dict:
-        """Monitoring topics of which this monitor received fewer samples than the processes'
-        ROS 2 sides say they published: topic -> (received, published)."""
-        return {t: (len(self.got[t]), n) for t, n in self.published.items()
+        """What did not reach this monitor: each topic of which it received fewer samples
+        than the processes' ROS 2 sides say they published (topic -> (received, published)),
+        and the samples the sides could not publish at all (`refused`: a full reliable
+        window, a reader behind; `dropped at the tap`: the side thread behind the loop)."""
+        lost = {t: (len(self.got[t]), n) for t, n in self.published.items()
                 if t in self.got and len(self.got[t]) < n}
+        lost.update({k: n for k, n in self.side_losses.items() if n})
+        return lost
 
     def _intruder(self, rclpy, context, executor, message_class):
         """Plausible-looking commands (right seq range, cutoff, full gimbal) and frames that
@@ -248,17 +252,26 @@ class Watched:
         return {k: v for k, v in rates.items() if k.split(" ")[0] in self.topics}
 
 
-def side_published(stdout: str) -> dict:
-    """What the ROS 2 sides published, by topic, summed over both processes (each says it on
-    one line: "fsw: ROS 2 side published /zulu/fsw_telemetry 7915, /diagnostics 3167 (...)")."""
-    published = {}
+def side_published(stdout: str) -> tuple[dict, dict]:
+    """What the ROS 2 sides published, by topic, summed over both processes, and what they
+    could not publish, by process. Each process says it on one line:
+    "fsw: ROS 2 side published /zulu/fsw_telemetry 7915, /diagnostics 3167 (0 refused, 0
+    dropped at the tap)". Both lines must be there."""
+    published, losses = {}, {}
     for line in stdout.splitlines():
-        _, found, rest = line.partition("ROS 2 side published ")
-        if found:
-            for item in rest.split(" (")[0].split(", "):
-                topic, _, n = item.rpartition(" ")
-                published[topic] = published.get(topic, 0) + int(n)
-    return published
+        who, found, rest = line.partition(": ROS 2 side published ")
+        if not found:
+            continue
+        topics, _, tail = rest.partition(" (")
+        for item in filter(None, topics.split(", ")):
+            topic, _, n = item.rpartition(" ")
+            published[topic] = published.get(topic, 0) + int(n)
+        refused, _, dropped = tail.partition(" refused, ")
+        losses[f"{who.strip()} refused"] = int(refused)
+        losses[f"{who.strip()} dropped at the tap"] = int(dropped.split(" ")[0])
+    sides = {k.split(" ")[0] for k in losses}
+    assert sides == {"fsw", "plant"}, f"ROS 2 side lines of {sorted(sides)} only:\n{stdout[-2000:]}"
+    return published, losses
 
 
 def domain_for(offset: int) -> int:
@@ -281,7 +294,8 @@ def flight(kind: str, zulu, tmp_path_factory) -> Watched:
 
 def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
     """A lockstep flight, flown a second time (and said so) if this monitor received fewer
-    samples of a topic than the flight published. A lockstep flight publishes ~25,000
+    samples of a topic than the flight published, or a ROS 2 side could not publish some
+    (refused by a full reliable window, dropped at the tap). A lockstep flight publishes ~25,000
     monitoring samples a wall second; when this shared 2-core VM deschedules the Python
     monitor (its DDS threads too) for tens of ms at the start or in the middle, RustDDS's
     reliable stream to it loses samples for good: a contiguous gap at the start (the reader
@@ -302,8 +316,6 @@ def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
     for attempt, offset in enumerate(offsets):
         out = tmp_path_factory.mktemp(f"{kind}{attempt}")
         w = Watched(zulu, config, sets, out, domain_for(offset), topics, intruder=intruder)
-        assert w.published, f"{config}: no ROS 2 side said what it published:\n" \
-            f"{w.flight.stdout[-2000:]}"
         if not w.lost():
             break
         lost[attempt] = w.lost()

@@ -106,8 +106,8 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
         (1..=reoffered).contains(&repeated),
         "repeated answers passed over by the plant: {repeated} of {reoffered}"
     );
-    assert_eq!(fsw["safe_mode_entries"], 0, "{fsw}");
     let s = summary(&stalled);
+    assert_eq!(s["fsw_safe_mode_cycles"], 0, "{s}");
     assert_eq!(s["rejected_frames"], 0, "{s}");
     let (a, b) = (
         std::fs::read(calm.join("flight.csv")).unwrap(),

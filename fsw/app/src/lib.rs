@@ -15,12 +15,14 @@
 //! the FSW in safe mode, said on stderr and in its `Health`.
 
 mod ground;
+mod reoffer;
 mod run;
 
 pub use ground::{
     verdict_code, GroundInbox, GroundVerdict, WithGroundCommands, GROUND_COMMANDS_PER_FRAME,
     GROUND_QUEUE_CAPACITY,
 };
+pub use reoffer::{Reoffers, ANSWERS_AGAIN_MAX};
 pub use run::{run_fsw, run_fsw_tapped, FswStats};
 
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};

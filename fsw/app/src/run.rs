@@ -15,7 +15,7 @@ use zulu::record_types::FswTiming;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
 
-use crate::FlightComputer;
+use crate::{FlightComputer, Reoffers};
 
 /// What the FSW did, written to `fsw_stats.json` for the launcher.
 #[derive(Debug, Clone, Default, Serialize)]
@@ -26,9 +26,9 @@ pub struct FswStats {
     pub peer_timeouts: u64,
     pub peer_recoveries: u64,
     pub frames_skipped: u64,
-    /// Lockstep: frames that were, bit for bit, the frame last stepped (the plant's watchdog
-    /// offers a frame again when the answer is late): not stepped again, answered again with
-    /// the command already sent for it.
+    /// Lockstep: copies of the frame last stepped (the plant's watchdog offers a frame again
+    /// when the answer is late) answered again with the command already sent for it, not
+    /// stepped again ([`crate::Reoffers`]).
     pub frames_reoffered: u64,
     pub overruns: u64,
     /// Real time: releases that got no cycle of their own (an overrun, a late wake-up).
@@ -171,14 +171,8 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     let mut stall_pending = lc.inject_stall_at_s >= 0.0 && lc.inject_stall_ns > 0;
     let mut k: u64 = 0;
     let mut empty_polls: u64 = 0;
-    // Lockstep: the last frame stepped and the command sent for it. The plant offers a frame
-    // again each watchdog period while its answer is late (so that a restarted FSW, which
-    // never saw it, picks up); an FSW that was only descheduled finds those copies queued
-    // behind the frame it answered. Stepping them would count each as a duplicate, a bad
-    // cycle, and drive a healthy FSW to safe mode. Each copy is counted and answered again
-    // with the same command instead (the plant passes over an answer it already took, and
-    // takes it if the first was lost). Anything else with the same seq is still a duplicate.
-    let mut last_answer: Option<(SensorFrame, ActuatorCommand)> = None;
+    // Lockstep: copies of a frame answered late, offered again by the plant's watchdog.
+    let mut reoffers = Reoffers::default();
 
     let plant_finished = |h: &mut N::Sub<Health>| -> bool {
         let mut done = false;
@@ -199,24 +193,27 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
                 let w = poll_until(deadline, lc.lockstep_yield, || match sensors.try_recv() {
-                    Ok(Some(f)) if last_answer.is_some_and(|(last, _)| last == f) => {
-                        stats.frames_reoffered += 1;
-                        if stats.frames_reoffered == 1 {
-                            log.say(format!(
-                                "fsw: frame {} offered again (the plant's watchdog: the answer was late): answered again, not stepped again",
-                                f.seq
-                            ));
-                        }
-                        let (_, cmd) = last_answer.expect("matched above");
-                        match commands.publish(&cmd) {
-                            Ok(()) => None,
-                            Err(e) => {
-                                bus_err = Some(e.to_string());
-                                Some(Wake::PlantFinished)
+                    Ok(Some(f)) => match reoffers.answer_again(&f) {
+                        Some(cmd) => {
+                            stats.frames_reoffered += 1;
+                            if stats.frames_reoffered == 1 {
+                                log.say(format!(
+                                    "fsw: frame {} offered again (the plant's watchdog: the answer was late): answered again, not stepped again",
+                                    f.seq
+                                ));
                             }
+                            // The plant is talking; a refused repeat loses nothing the plant
+                            // has not had (or will not be offered again): counted, not fatal.
+                            watch.heard(monotonic_ns());
+                            published.check(
+                                "command (answered again)",
+                                commands.publish(&cmd),
+                                &mut log,
+                            );
+                            None
                         }
-                    }
-                    Ok(Some(f)) => Some(Wake::Frame(f)),
+                        None => Some(Wake::Frame(f)),
+                    },
                     Ok(None) => {
                         empty_polls += 1;
                         (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
@@ -298,7 +295,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let timed = lc.mode == Mode::Realtime;
                 let step_start_ns = if timed { monotonic_ns() } else { 0 };
                 let cmd = fc.step(&frame);
-                last_answer = Some((frame, cmd));
+                reoffers.stepped(frame, cmd);
                 if timed {
                     step_ns = monotonic_ns() - step_start_ns;
                 }

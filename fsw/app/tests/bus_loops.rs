@@ -177,24 +177,36 @@ fn fly_with(
     lc: LoopConfig,
     faults_at: Option<u64>,
 ) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
-    let prefix = RunPrefix::unique();
-    let out = out_dir(name);
-    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
-    let fsw = std::thread::spawn(move || {
-        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
+    fly_computer(name, lc, move |node| {
         let faulty = faults_at.map(|_| {
             use zulu_bus::BusNode;
             node.publisher::<ActuatorCommand>(zulu_bus::Topic::ActuatorCommand)
                 .unwrap()
         });
-        let mut fc = FaultyFsw(
+        FaultyFsw(
             EchoFsw {
                 tlm: FswTelemetry::default(),
                 faults_at,
                 lost: 0,
             },
             faulty,
-        );
+        )
+    })
+}
+
+/// Flies the FSW loop with the flight computer `make` builds (on the FSW's node) against
+/// [`ToyPlant`]; the records converted to CSV as `zulu fly` does.
+fn fly_computer<F: FlightComputer>(
+    name: &str,
+    lc: LoopConfig,
+    make: impl FnOnce(&mut Iox2Node) -> F + Send + 'static,
+) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
+    let prefix = RunPrefix::unique();
+    let out = out_dir(name);
+    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
+    let fsw = std::thread::spawn(move || {
+        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
+        let mut fc = make(&mut node);
         run_fsw(&mut node, &mut fc, &lc2, &o2).unwrap()
     });
     let mut node = Iox2Node::open(&prefix, "plant").unwrap();
@@ -419,4 +431,60 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     assert_eq!(ps.answers_repeated, 1);
     assert_eq!(ps.commands_accepted, 200);
     assert!(ps.rejected_total >= 3, "{:?}", ps.rejected);
+}
+
+/// Answers frame `at` out of range the first time it steps it (a command the plant refuses),
+/// and as [`EchoFsw`] otherwise.
+struct RefusedOnce {
+    echo: EchoFsw,
+    at: u64,
+    refused: bool,
+}
+
+impl FlightComputer for RefusedOnce {
+    fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand {
+        let mut cmd = self.echo.step(frame);
+        if frame.seq == self.at && !self.refused {
+            self.refused = true;
+            cmd.gimbal_pitch_cmd_rad[0] = 1.0; // rad: beyond what the plant takes
+        }
+        cmd
+    }
+    fn telemetry(&self) -> FswTelemetry {
+        self.echo.telemetry()
+    }
+    fn peer_lost(&mut self) {
+        self.echo.peer_lost()
+    }
+}
+
+#[test]
+fn a_refused_answer_is_sent_again_a_bounded_number_of_times_then_the_frame_is_stepped() {
+    // The plant refuses the answer to frame 40 and offers frame 40 again on each watchdog
+    // try. The FSW answers each copy again with the same command (refused each time) up to
+    // ANSWERS_AGAIN_MAX, then steps the next copy, whose answer the plant takes: the lockstep
+    // flight ends instead of offering and refusing forever.
+    let sets = [
+        "run.lockstep_frame_timeout_ms=20".to_string(),
+        "run.peer_timeout_frames=1".to_string(),
+    ];
+    let lc = loop_config_with(100, &sets);
+    let (out, ps, fs) = fly_computer("refused_once", lc, |_| RefusedOnce {
+        echo: EchoFsw {
+            tlm: FswTelemetry::default(),
+            faults_at: None,
+            lost: 0,
+        },
+        at: 40,
+        refused: false,
+    });
+    let again = u64::from(zulu_fsw_app::ANSWERS_AGAIN_MAX);
+    // The refused answer, then each answer again: all refused (the plant offers one copy
+    // per watchdog try, so none is lost to a full buffer).
+    assert_eq!(ps.rejected.out_of_range, 1 + again, "{:?}", ps.rejected);
+    // At least those; a try that timed out on a descheduled FSW adds copies of other frames.
+    assert!(fs.frames_reoffered >= again, "{fs:?}");
+    assert_eq!((ps.frames, ps.commands_accepted), (100, 100));
+    assert!(ps.peer_timeouts >= 1, "{ps:?}");
+    let _ = std::fs::remove_dir_all(out);
 }
