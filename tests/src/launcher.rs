@@ -6,7 +6,7 @@ use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::config::{FswSection, LaunchConfig, Mode, Section};
-use crate::flight::merge::{merge_flight, summary_json};
+use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
 use crate::flight::timing::{timing_samples, TimingReport};
 use crate::proc::{install_stop_handler, monotonic_ns, stop_requested};
 use zulu_bus::iox2::RunPrefix;
@@ -263,6 +263,7 @@ pub fn fly<F: FswSection, P: Section>(
     let mcap = crate::output::McapJob::start(&out);
     // The processes recorded binary CDR messages: their CSV record files are made here, one
     // thread per file, before anything reads them.
+    let mut tables = crate::record_csv::RunTables::default();
     let converted = match crate::record_csv::convert_run_records(&out) {
         Ok(done) => {
             for c in done.iter().filter(|c| c.dropped_partial) {
@@ -271,6 +272,7 @@ pub fn fly<F: FswSection, P: Section>(
                     c.file.display()
                 );
             }
+            tables = crate::record_csv::RunTables::from(done);
             true
         }
         Err(e) => {
@@ -278,7 +280,13 @@ pub fn fly<F: FswSection, P: Section>(
             false
         }
     };
-    let facts = match merge_flight(&out) {
+    // From the tables the conversion kept, or (a failed conversion: some CSVs may be there
+    // from an earlier run's code path) from the CSV files.
+    let merged = match (tables.truth.take(), tables.fsw.take()) {
+        (Some(truth), Some(fsw)) => merge_flight_tables(&out, &truth, &fsw),
+        _ => merge_flight(&out),
+    };
+    let facts = match merged {
         Ok(f) => f,
         Err(e) => {
             problems.push(format!("no flight record: {e}"));

@@ -187,11 +187,6 @@ impl Table {
             return Ok(Self::default());
         };
         let names: Vec<String> = header.split(',').map(str::to_string).collect();
-        let index = names
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.clone(), i))
-            .collect();
         let mut rows = Vec::new();
         for (i, line) in lines.enumerate() {
             let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
@@ -207,7 +202,18 @@ impl Table {
             }
             rows.push(row);
         }
-        Ok(Self { names, rows, index })
+        Ok(Self::from_rows(names, rows))
+    }
+
+    /// A table of `rows` under the column `names` (each row as long as `names`, as
+    /// [`Self::read`] makes them).
+    pub fn from_rows(names: Vec<String>, rows: Vec<Vec<f64>>) -> Self {
+        let index = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.clone(), i))
+            .collect();
+        Self { names, rows, index }
     }
 
     /// Index of column `name`.

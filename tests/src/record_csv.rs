@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use zulu_msgs::{GroundCommandCode, GroundVerdictCode, Health, PlantTruth, SensorFrame};
 
+use crate::record::Table;
 use crate::record_file::{RecordFile, RecordRow};
 use crate::record_types::{FswRecord, FswTiming, GroundCommandRecord, PlantTiming};
 
@@ -42,7 +43,7 @@ pub const GROUND_COMMANDS_STEM: &str = "fsw_ground_commands";
 pub const RECORDS: [RecordKind; 8] = [
     RecordKind {
         stem: "plant_truth",
-        convert: record_to_csv::<PlantTruth>,
+        convert: record_to_csv_and_table::<PlantTruth>,
     },
     RecordKind {
         stem: "plant_sensors",
@@ -54,7 +55,7 @@ pub const RECORDS: [RecordKind; 8] = [
     },
     RecordKind {
         stem: "fsw_record",
-        convert: record_to_csv::<FswRecord>,
+        convert: record_to_csv_and_table::<FswRecord>,
     },
     RecordKind {
         stem: "fsw_health",
@@ -100,29 +101,40 @@ pub const GROUND_READABLE: ReadableColumns<GroundCommandRecord> = ReadableColumn
 
 /// `fsw_ground_commands.rec` into `fsw_ground_commands.csv`, with [`GROUND_READABLE`].
 pub fn ground_commands_to_csv(bin: &Path, csv: &Path) -> Result<Converted, String> {
-    rows_to_csv::<GroundCommandRecord>(bin, csv, Some(&GROUND_READABLE))
+    rows_to_csv::<GroundCommandRecord>(bin, csv, Some(&GROUND_READABLE), false)
 }
 
 /// What one conversion did.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone)]
 pub struct Converted {
     pub file: PathBuf,
     pub rows: u64,
     /// A partial last message (or row) was dropped: its process stopped mid-write.
     pub dropped_partial: bool,
+    /// The CSV's rows as numbers, as [`Table::read`] of it would give them, for the records
+    /// the launcher reads next (`plant_truth`, `fsw_record`: the merge), so that it does not
+    /// parse the text it has just written; `None` for the others.
+    pub table: Option<Table>,
 }
 
 /// Decodes the record file `bin` (rows of `T`) and writes them to `csv` as CSV; errors name
 /// `bin`. A file of no rows gives an empty CSV (no header), as the recorder wrote before.
 pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
-    rows_to_csv::<T>(bin, csv, None)
+    rows_to_csv::<T>(bin, csv, None, false)
 }
 
-/// As [`record_to_csv`], with `readable`'s columns after the row's own.
+/// As [`record_to_csv`], keeping the rows as a [`Table`] too ([`Converted::table`]).
+pub fn record_to_csv_and_table<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
+    rows_to_csv::<T>(bin, csv, None, true)
+}
+
+/// As [`record_to_csv`], with `readable`'s columns after the row's own, and the table when
+/// `keep_table`.
 fn rows_to_csv<T: RecordRow>(
     bin: &Path,
     csv: &Path,
     readable: Option<&ReadableColumns<T>>,
+    keep_table: bool,
 ) -> Result<Converted, String> {
     let file = RecordFile::read(bin)?;
     let (rows, dropped_partial) = file
@@ -136,10 +148,17 @@ fn rows_to_csv<T: RecordRow>(
         writeln!(out, "{}{extra}", names.join(",")).map_err(write_err)?;
     }
     let mut line = String::with_capacity(4096);
+    let mut table_rows = Vec::with_capacity(if keep_table { rows.len() } else { 0 });
     for r in &rows {
         line.clear();
         crate::record_row::write_row(r, &mut line)
             .map_err(|e| format!("{}: {e}", bin.display()))?;
+        if keep_table {
+            let mut values = Vec::new();
+            crate::record_row::row_values(r, &mut values)
+                .map_err(|e| format!("{}: {e}", bin.display()))?;
+            table_rows.push(values);
+        }
         if let Some(x) = readable {
             line.push(',');
             (x.write)(r, &mut line);
@@ -148,11 +167,44 @@ fn rows_to_csv<T: RecordRow>(
         out.write_all(line.as_bytes()).map_err(write_err)?;
     }
     out.flush().map_err(write_err)?;
+    let table = match (keep_table, rows.first()) {
+        (false, _) => None,
+        (true, None) => Some(Table::default()),
+        (true, Some(first)) => Some(Table::from_rows(
+            crate::record_row::row_names(first).map_err(|e| e.to_string())?,
+            table_rows,
+        )),
+    };
     Ok(Converted {
         file: bin.to_path_buf(),
         rows: rows.len() as u64,
         dropped_partial,
+        table,
     })
+}
+
+/// The tables a run's conversion kept ([`Converted::table`]) for the merge.
+#[derive(Debug, Default)]
+pub struct RunTables {
+    /// `plant_truth`.
+    pub truth: Option<Table>,
+    /// `fsw_record`.
+    pub fsw: Option<Table>,
+}
+
+impl From<Vec<Converted>> for RunTables {
+    fn from(done: Vec<Converted>) -> Self {
+        let mut t = Self::default();
+        for c in done {
+            let stem = c.file.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+            match stem {
+                "plant_truth" => t.truth = c.table,
+                "fsw_record" => t.fsw = c.table,
+                _ => {}
+            }
+        }
+        t
+    }
 }
 
 /// Converts every record file present in `dir`, in parallel (one thread per file). Any
@@ -344,6 +396,29 @@ mod tests {
             "no rows: an empty file, as before"
         );
         assert!(read("fsw_record.csv").starts_with("telemetry.seq,telemetry.stamp.sec,"));
+        // The tables kept for the merge are what reading the CSVs back gives, bit for bit
+        // (NaN for NaN); the other records keep none.
+        let tables = RunTables::from(done.clone());
+        for (kept, csv) in [
+            (tables.truth, "plant_truth.csv"),
+            (tables.fsw, "fsw_record.csv"),
+        ] {
+            let (kept, back) = (kept.unwrap(), Table::read(&d.join(csv)).unwrap());
+            assert_eq!(kept.names, back.names, "{csv}");
+            assert_eq!(kept.rows.len(), back.rows.len(), "{csv}");
+            for (a, b) in kept.rows.iter().zip(&back.rows) {
+                let same =
+                    |(x, y): (&f64, &f64)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
+                assert!(
+                    a.len() == b.len() && a.iter().zip(b).all(same),
+                    "{csv}: {a:?} vs {b:?}"
+                );
+            }
+        }
+        assert!(done
+            .iter()
+            .filter(|c| !c.file.ends_with("plant_truth.rec") && !c.file.ends_with("fsw_record.rec"))
+            .all(|c| c.table.is_none()));
         remove_binary_records(&d);
         assert!(!d.join("plant_truth.rec").exists());
         std::fs::remove_dir_all(&d).unwrap();

@@ -29,6 +29,23 @@ pub fn write_row<T: Serialize>(msg: &T, out: &mut String) -> Result<(), RowError
         out,
         first: true,
         names: None,
+        values: None,
+        path: Vec::new(),
+        index: Vec::new(),
+    };
+    msg.serialize(&mut w)
+}
+
+/// Appends `msg`'s leaves to `values` as numbers, in [`write_row`]'s order: each is what
+/// parsing that row's cell gives back (`zmij` digits round-trip; integers and bools as
+/// `f64`), without the text.
+pub fn row_values<T: Serialize>(msg: &T, values: &mut Vec<f64>) -> Result<(), RowError> {
+    let mut unused = String::new();
+    let mut w = RowWriter {
+        out: &mut unused,
+        first: true,
+        names: None,
+        values: Some(values),
         path: Vec::new(),
         index: Vec::new(),
     };
@@ -43,6 +60,7 @@ pub fn row_names<T: Serialize>(msg: &T) -> Result<Vec<String>, RowError> {
         out: &mut scratch,
         first: true,
         names: Some(Vec::new()),
+        values: None,
         path: Vec::new(),
         index: Vec::new(),
     };
@@ -55,6 +73,8 @@ struct RowWriter<'a> {
     first: bool,
     /// Names mode: collect leaf paths instead of values.
     names: Option<Vec<String>>,
+    /// Values mode: collect the leaves as numbers instead of text.
+    values: Option<&'a mut Vec<f64>>,
     path: Vec<String>,
     /// Next element index of each open sequence.
     index: Vec<usize>,
@@ -88,8 +108,13 @@ impl RowWriter<'_> {
             None => false,
         }
     }
-    fn int(&mut self, v: impl itoa::Integer) -> Result<(), RowError> {
+    /// `as_f64`: `v` as the number its text parses to.
+    fn int(&mut self, v: impl itoa::Integer, as_f64: f64) -> Result<(), RowError> {
         if self.named() {
+            return Ok(());
+        }
+        if let Some(values) = self.values.as_mut() {
+            values.push(as_f64);
             return Ok(());
         }
         self.sep();
@@ -136,37 +161,41 @@ impl<'a, 'b> ser::Serializer for &'a mut RowWriter<'b> {
     type SerializeStructVariant = Impossible<(), RowError>;
 
     fn serialize_bool(self, v: bool) -> Result<(), RowError> {
-        self.int(v as u8)
+        self.int(v as u8, f64::from(v as u8))
     }
     fn serialize_i8(self, v: i8) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_i16(self, v: i16) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_i32(self, v: i32) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_i64(self, v: i64) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_u8(self, v: u8) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_u16(self, v: u16) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_u32(self, v: u32) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_u64(self, v: u64) -> Result<(), RowError> {
-        self.int(v)
+        self.int(v, v as f64)
     }
     fn serialize_f32(self, v: f32) -> Result<(), RowError> {
         self.serialize_f64(v as f64)
     }
     fn serialize_f64(self, v: f64) -> Result<(), RowError> {
         if self.named() {
+            return Ok(());
+        }
+        if let Some(values) = self.values.as_mut() {
+            values.push(v);
             return Ok(());
         }
         self.sep();
@@ -359,6 +388,30 @@ mod tests {
             cells[names.iter().position(|n| n == "stamp.sec").unwrap()],
             "-3"
         );
+    }
+
+    /// The values mode gives, leaf for leaf, the bits parsing the text row gives.
+    #[test]
+    fn values_are_what_the_text_row_parses_to() {
+        let mut r = crate::record_types::FswRecord::default();
+        r.telemetry.seq = u64::MAX - 1; // rounds to f64 the same way as its text
+        r.telemetry.safe_mode = true;
+        r.telemetry.alpha_est_rad = -1.25e-300;
+        r.command.gimbal_pitch_cmd_rad = [f64::INFINITY, -0.0, 0.1];
+        r.command.stamp = zulu_msgs::Time {
+            sec: -3,
+            nanosec: 5,
+        };
+        let mut row = String::new();
+        write_row(&r, &mut row).unwrap();
+        let mut values = Vec::new();
+        row_values(&r, &mut values).unwrap();
+        let parsed: Vec<f64> = row.split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(values.len(), row_names(&r).unwrap().len());
+        assert_eq!(values.len(), parsed.len());
+        for (i, (v, p)) in values.iter().zip(&parsed).enumerate() {
+            assert_eq!(v.to_bits(), p.to_bits(), "leaf {i}: {v} vs {p}");
+        }
     }
 
     /// Every float written reads back as the same bits: a sweep over magnitudes and signs,

@@ -138,16 +138,22 @@ fn stamp_s(t: &Table, row: &[f64]) -> Result<f64, String> {
     Ok(row[t.col("stamp.sec")?] + row[t.col("stamp.nanosec")?] * 1e-9)
 }
 
-/// Writes `flight.csv` into `dir` from `plant_truth.csv` and `fsw_record.csv`.
 /// `v` in shortest round-trip form (zmij, as the record rows; several times faster than
 /// `{:?}`, and `flight.csv` has 43 floats a row).
 fn push_f64(out: &mut String, v: f64) {
     out.push_str(zmij::Buffer::new().format(v));
 }
 
+/// Writes `flight.csv` into `dir` from `plant_truth.csv` and `fsw_record.csv`.
 pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
     let truth = Table::read(&dir.join("plant_truth.csv"))?;
     let fsw = Table::read(&dir.join("fsw_record.csv"))?;
+    merge_flight_tables(dir, &truth, &fsw)
+}
+
+/// As [`merge_flight`], from the `plant_truth` and `fsw_record` tables already in memory
+/// (the conversion keeps them: `record_csv::RunTables`); writes `dir/flight.csv`.
+pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<FlightFacts, String> {
     let tseq = truth.col("seq")?;
     let by_seq: std::collections::HashMap<u64, usize> = truth
         .rows
