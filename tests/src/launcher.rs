@@ -280,8 +280,8 @@ pub fn fly<F: FswSection, P: Section>(
             false
         }
     };
-    // From the tables the conversion kept, or (a failed conversion: some CSVs may be there
-    // from an earlier run's code path) from the CSV files.
+    // From the tables the conversion kept; after a failed conversion, from whatever CSV
+    // files it did write (the merge then names what is missing).
     let merged = match (tables.truth.take(), tables.fsw.take()) {
         (Some(truth), Some(fsw)) => merge_flight_tables(&out, &truth, &fsw),
         _ => merge_flight(&out),
