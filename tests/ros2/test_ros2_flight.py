@@ -297,11 +297,11 @@ def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
     samples of a topic than the flight published, or a ROS 2 side could not publish some
     (refused by a full reliable window, dropped at the tap). A lockstep flight publishes ~25,000
     monitoring samples a wall second; when this shared 2-core VM deschedules the Python
-    monitor (its DDS threads too) for tens of ms at the start or in the middle, RustDDS's
-    reliable stream to it loses samples for good: a contiguous gap at the start (the reader
-    matched the writer after the writer matched the reader), or the end of a high-rate stream
-    (measured: a 0.4 s SIGSTOP of the monitor mid-flight ends /zulu/imu at t = 29 s while
-    10 Hz topics arrive whole; in real time the same stall loses nothing). That is the
+    monitor (its DDS threads too) once the flight is under way, RustDDS's reliable stream to
+    it loses samples for good: a contiguous gap at the start (a CI run lost the first 36 s of
+    /zulu/imu), or the rest of the flight (measured: a 0.4 s SIGSTOP of the monitor ends
+    /zulu/imu at t = 29 s, often every topic; in real time the same stall loses nothing;
+    docs/ros2.md). That is the
     monitor's loss, not the flight's: what the processes published is checked against what
     arrived. A flight that publishes the wrong samples publishes them both times."""
     # Second attempts in domains of their own (offsets 9, 13: unused elsewhere).

@@ -21,8 +21,8 @@ pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// Sends one message type on one ROS 2 topic (reliable, volatile, keep-last 10).
 ///
 /// [`Ros2Publisher::send`] serialises to CDR and hands the sample to RustDDS without waiting
-/// for the network. If the reliable window already holds 10 unacknowledged samples (a slow or
-/// dead reader), it waits at most [`super::Ros2Config::publish_max_block`] (zero by default),
+/// for the network. If the reliable window is full (RustDDS 0.15: 8192 samples unacknowledged
+/// by a slow or dead reader), it waits at most [`super::Ros2Config::publish_max_block`] (zero by default),
 /// then drops the sample, counts it in [`Ros2Publisher::dropped`] and returns
 /// `BusError::Send`. That wait is still a syscall-and-lock path: the real-time loop must not
 /// call it directly but hand messages to a non-real-time thread.
@@ -59,7 +59,7 @@ impl<M: Serialize + 'static> Ros2Publisher<M> {
                 self.dropped += 1;
                 let reason = match e {
                     WriteError::WouldBlock { .. } => {
-                        "reliable send window full (10 samples unacknowledged by a reader): sample dropped"
+                        "reliable send window full (samples unacknowledged by a reader): sample dropped"
                             .to_string()
                     }
                     other => other.to_string(),

@@ -5,8 +5,10 @@ use std::time::Duration;
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::QosProfile;
 
-/// History depth of every topic (and so the reliable send window: a writer holds at most this
-/// many unacknowledged samples).
+/// History depth of the bus topics: the samples a writer retains for repair when it does not
+/// wait. (The reliable send window, the unacknowledged samples a writer admits before it
+/// refuses a write, is not this: RustDDS 0.15 takes it from ResourceLimits `max_samples`,
+/// default 8192, `rustdds/src/dds/pubsub.rs`.)
 pub const HISTORY_DEPTH: usize = 10;
 
 /// Reliable, volatile, keep-last 10: the QoS every rclpy default subscriber (reliable), every
@@ -14,8 +16,8 @@ pub const HISTORY_DEPTH: usize = 10;
 /// ROS 2 user sees the topics with no QoS flags. Volatile because the bus carries a live
 /// stream: a late joiner wants the next frame, not 10 stale ones.
 ///
-/// `max_block` bounds how long a reliable `publish` waits for the window to drain when 10
-/// samples are unacknowledged; zero returns at once (`WhenFull::Fail`).
+/// `max_block` bounds how long a reliable `publish` waits for the window to drain when it is
+/// full; zero returns at once (`WhenFull::Fail`).
 pub fn bus_qos(max_block: Duration) -> QosProfile {
     let when_full = if max_block.is_zero() {
         WhenFull::Fail

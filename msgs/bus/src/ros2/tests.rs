@@ -298,7 +298,7 @@ fn endpoints_can_move_to_another_thread() {
 }
 
 /// A lockstep-like exchange: one frame out, the answer back, as fast as possible. The reliable
-/// window (10 unacknowledged samples) must keep draining, or `publish` would start dropping.
+/// window must keep draining (acknowledgments keep up), or `publish` would start dropping.
 #[test]
 fn lockstep_ping_pong_never_fills_the_window() {
     let (mut plant, mut fsw) = open_pair(test_domain(8));
