@@ -22,8 +22,8 @@ pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 ///
 /// [`Ros2Publisher::send`] serialises to CDR and hands the sample to RustDDS without waiting
 /// for the network. If the reliable window is full (RustDDS 0.15: 8192 samples unacknowledged
-/// by a slow or dead reader), it waits at most [`super::Ros2Config::publish_max_block`] (zero by default),
-/// then drops the sample, counts it in [`Ros2Publisher::dropped`] and returns
+/// by a slow or dead reader), it waits at most [`super::Ros2Config::publish_max_block`] (zero
+/// by default), then drops the sample, counts it in [`Ros2Publisher::dropped`] and returns
 /// `BusError::Send`. That wait is still a syscall-and-lock path: the real-time loop must not
 /// call it directly but hand messages to a non-real-time thread.
 pub struct Ros2Publisher<M: Serialize + 'static> {
