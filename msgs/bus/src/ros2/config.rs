@@ -22,8 +22,8 @@ pub struct Ros2Config {
     pub domain_id: Option<u16>,
     /// The longest a reliable `publish` may wait when the send window (unacknowledged
     /// samples: RustDDS 0.15 admits 8192) is full, before it gives up with
-    /// `BusError::Send`. Zero (the default) never waits. ros2-client's own default is 100 ms, far too long for a 100 Hz
-    /// loop.
+    /// `BusError::Send`. Zero (the default) never waits. ros2-client's own default is
+    /// 100 ms, far too long for a 100 Hz loop.
     pub publish_max_block: Duration,
 }
 
