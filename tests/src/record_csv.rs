@@ -154,7 +154,7 @@ fn rows_to_csv<T: RecordRow>(
         crate::record_row::write_row(r, &mut line)
             .map_err(|e| format!("{}: {e}", bin.display()))?;
         if keep_table {
-            let mut values = Vec::new();
+            let mut values = Vec::with_capacity(table_rows.first().map_or(0, Vec::len));
             crate::record_row::row_values(r, &mut values)
                 .map_err(|e| format!("{}: {e}", bin.display()))?;
             table_rows.push(values);

@@ -37,8 +37,8 @@ pub fn write_row<T: Serialize>(msg: &T, out: &mut String) -> Result<(), RowError
 }
 
 /// Appends `msg`'s leaves to `values` as numbers, in [`write_row`]'s order: each is what
-/// parsing that row's cell gives back (`zmij` digits round-trip; integers and bools as
-/// `f64`), without the text.
+/// parsing that row's cell gives back, bit for bit, NaN as a NaN (`zmij` digits round-trip;
+/// integers and bools as `f64`), without the text.
 pub fn row_values<T: Serialize>(msg: &T, values: &mut Vec<f64>) -> Result<(), RowError> {
     let mut unused = String::new();
     let mut w = RowWriter {

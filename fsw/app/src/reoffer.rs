@@ -9,16 +9,17 @@
 //!
 //! So a copy equal to the frame last stepped is answered again with the command sent for it
 //! (the plant passes over an answer equal to the one it took, and takes it if the first
-//! never arrived), up to [`ANSWERS_AGAIN_MAX`] times per frame. Beyond that the copies are
+//! never arrived), up to [`ANSWERS_AGAIN_MAX`] times per frame. Beyond that every copy is
 //! stepped as before: a plant that keeps offering the same frame did not take the answer
 //! (it refused it: a non-finite or out-of-range command), and the FSW's duplicates, bad
 //! cycles and safe command are what end that loop, loudly.
 
 use zulu_msgs::{ActuatorCommand, SensorFrame};
 
-/// Copies of one frame answered again: as many as a stall can queue (the iceoryx2
-/// subscriber buffer; a ROS 2 reader keeps 10).
-pub const ANSWERS_AGAIN_MAX: u32 = zulu_bus::iox2::SUBSCRIBER_BUFFER as u32;
+/// Copies of one frame answered again: twice as many as a stall can queue (the iceoryx2
+/// subscriber buffer, 16; a ROS 2 reader keeps 10), so that a copy the plant sends while the
+/// FSW's late answer is on its way still finds room.
+pub const ANSWERS_AGAIN_MAX: u32 = 2 * zulu_bus::iox2::SUBSCRIBER_BUFFER as u32;
 
 /// The last frame stepped, its answer, and how often it was answered again.
 #[derive(Debug, Default)]
@@ -28,10 +29,14 @@ pub struct Reoffers {
 }
 
 impl Reoffers {
-    /// Frame `frame` was stepped and answered with `cmd`.
+    /// Frame `frame` was stepped and answered with `cmd`. A copy stepped past the limit keeps
+    /// the count: the copies after it are stepped too (the bound is per frame, so a refused
+    /// answer costs [`ANSWERS_AGAIN_MAX`] copies once, then the FSW's duplicate handling).
     pub fn stepped(&mut self, frame: SensorFrame, cmd: ActuatorCommand) {
+        if self.last.as_ref().map(|(f, _)| f) != Some(&frame) {
+            self.answered_again = 0;
+        }
         self.last = Some((frame, cmd));
-        self.answered_again = 0;
     }
 
     /// The command to send again if `frame` is a copy of the frame last stepped (equal in
@@ -85,6 +90,9 @@ mod tests {
             assert_eq!(r.answer_again(&frame(7)), Some(answer(7)));
         }
         assert_eq!(r.answer_again(&frame(7)), None, "past the limit: stepped");
+        // Stepping the copy keeps the count: the copies after it are stepped too.
+        r.stepped(frame(7), answer(7));
+        assert_eq!(r.answer_again(&frame(7)), None);
         // The next frame stepped starts a new count.
         r.stepped(frame(8), answer(8));
         assert_eq!(r.answer_again(&frame(8)), Some(answer(8)));

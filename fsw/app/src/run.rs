@@ -204,7 +204,12 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                             }
                             // The plant is talking; a refused repeat loses nothing the plant
                             // has not had (or will not be offered again): counted, not fatal.
-                            watch.heard(monotonic_ns());
+                            if watch.heard(monotonic_ns()) == Some(PeerEvent::Recovered) {
+                                log.say(format!(
+                                    "fsw: plant back at t = {:.2} s",
+                                    f.stamp.as_secs_f64()
+                                ));
+                            }
                             published.check(
                                 "command (answered again)",
                                 commands.publish(&cmd),

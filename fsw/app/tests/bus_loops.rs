@@ -433,20 +433,24 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     assert!(ps.rejected_total >= 3, "{:?}", ps.rejected);
 }
 
-/// Answers frame `at` out of range the first time it steps it (a command the plant refuses),
-/// and as [`EchoFsw`] otherwise.
-struct RefusedOnce {
+/// Answers frame `at` out of range (a command the plant refuses) the first `refused_steps`
+/// times it steps it, as the real FSW repeats its last command for a duplicate until its
+/// bad cycles put it in safe mode, and as [`EchoFsw`] otherwise.
+struct Refused {
     echo: EchoFsw,
     at: u64,
-    refused: bool,
+    refused_steps: u32,
+    steps_at: u32,
 }
 
-impl FlightComputer for RefusedOnce {
+impl FlightComputer for Refused {
     fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand {
         let mut cmd = self.echo.step(frame);
-        if frame.seq == self.at && !self.refused {
-            self.refused = true;
-            cmd.gimbal_pitch_cmd_rad[0] = 1.0; // rad: beyond what the plant takes
+        if frame.seq == self.at {
+            self.steps_at += 1;
+            if self.steps_at <= self.refused_steps {
+                cmd.gimbal_pitch_cmd_rad[0] = 1.0; // rad: beyond what the plant takes
+            }
         }
         cmd
     }
@@ -460,31 +464,50 @@ impl FlightComputer for RefusedOnce {
 
 #[test]
 fn a_refused_answer_is_sent_again_a_bounded_number_of_times_then_the_frame_is_stepped() {
-    // The plant refuses the answer to frame 40 and offers frame 40 again on each watchdog
-    // try. The FSW answers each copy again with the same command (refused each time) up to
-    // ANSWERS_AGAIN_MAX, then steps the next copy, whose answer the plant takes: the lockstep
-    // flight ends instead of offering and refusing forever.
+    // The plant refuses the answers to frame 40 and offers frame 40 again on each watchdog
+    // try. The FSW answers the copies again with the same command (refused each time) up to
+    // ANSWERS_AGAIN_MAX, then steps every further copy: here the second step is refused too
+    // and the third answered well, so the lockstep flight ends instead of offering and
+    // refusing forever (the bound is per frame: stepping a copy does not renew it).
+    let done = hang_guard("a_refused_answer_is_sent_again", 120);
     let sets = [
         "run.lockstep_frame_timeout_ms=20".to_string(),
         "run.peer_timeout_frames=1".to_string(),
     ];
     let lc = loop_config_with(100, &sets);
-    let (out, ps, fs) = fly_computer("refused_once", lc, |_| RefusedOnce {
+    let (out, ps, fs) = fly_computer("refused", lc, |_| Refused {
         echo: EchoFsw {
             tlm: FswTelemetry::default(),
             faults_at: None,
             lost: 0,
         },
         at: 40,
-        refused: false,
+        refused_steps: 2,
+        steps_at: 0,
     });
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
     let again = u64::from(zulu_fsw_app::ANSWERS_AGAIN_MAX);
-    // The refused answer, then each answer again: all refused (the plant offers one copy
-    // per watchdog try, so none is lost to a full buffer).
-    assert_eq!(ps.rejected.out_of_range, 1 + again, "{:?}", ps.rejected);
+    // The first answer, each answer again, and the second step's: all refused (the plant
+    // offers one copy per watchdog try, so none is lost to a full buffer).
+    assert_eq!(ps.rejected.out_of_range, 1 + again + 1, "{:?}", ps.rejected);
     // At least those; a try that timed out on a descheduled FSW adds copies of other frames.
     assert!(fs.frames_reoffered >= again, "{fs:?}");
     assert_eq!((ps.frames, ps.commands_accepted), (100, 100));
     assert!(ps.peer_timeouts >= 1, "{ps:?}");
     let _ = std::fs::remove_dir_all(out);
+}
+
+/// Ends the test process, saying why, if `done` is not set within `secs`: a lockstep loop
+/// that never ends would otherwise hang the test run instead of failing it.
+fn hang_guard(test: &'static str, secs: u64) -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = done.clone();
+    std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_secs(secs));
+        if !flag.load(std::sync::atomic::Ordering::Relaxed) {
+            eprintln!("{test}: still flying after {secs} s: the lockstep flight hangs");
+            std::process::exit(101);
+        }
+    });
+    done
 }

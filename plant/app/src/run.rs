@@ -32,8 +32,8 @@ pub struct PlantStats {
     pub late_commands: u64,
     pub peer_timeouts: u64,
     pub peer_recoveries: u64,
-    /// Answers that were, bit for bit, the command last taken (a lockstep FSW answers a
-    /// frame the watchdog offered again with the command it already sent): passed over.
+    /// Lockstep: answers equal to the command last taken (the FSW answers a frame the
+    /// watchdog offered again with the command it already sent): passed over.
     pub answers_repeated: u64,
     pub insertion_time_s: Option<f64>,
     pub end_time_s: f64,
@@ -193,7 +193,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                         return None;
                     }
                 };
-                if last_taken == Some(cmd) {
+                // Lockstep: the FSW's answer to a frame the watchdog offered again (in real
+                // time the FSW never answers twice: a repeat there is a rejected duplicate).
+                if lc.mode == Mode::Lockstep && last_taken == Some(cmd) {
                     stats.answers_repeated += 1;
                     continue;
                 }

@@ -5,10 +5,9 @@ use std::time::Duration;
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::QosProfile;
 
-/// History depth of the bus topics: the samples a writer retains for repair when it does not
-/// wait. (The reliable send window, the unacknowledged samples a writer admits before it
-/// refuses a write, is not this: RustDDS 0.15 takes it from ResourceLimits `max_samples`,
-/// default 8192, `rustdds/src/dds/pubsub.rs`.)
+/// History depth of the topics: what a writer keeps before a reliable reader has matched.
+/// (After that RustDDS 0.15 keeps every unacknowledged sample up to the reliable send window,
+/// ResourceLimits `max_samples`, default 8192: `rustdds/src/dds/pubsub.rs`.)
 pub const HISTORY_DEPTH: usize = 10;
 
 /// Reliable, volatile, keep-last 10: the QoS every rclpy default subscriber (reliable), every
