@@ -263,8 +263,7 @@ pub fn fly<F: FswSection, P: Section>(
     let mcap = crate::output::McapJob::start(&out);
     // The processes recorded binary CDR messages: their CSV record files are made here, one
     // thread per file, before anything reads them.
-    let mut tables = crate::record_csv::RunTables::default();
-    let converted = match crate::record_csv::convert_run_records(&out) {
+    let tables = match crate::record_csv::convert_run_records(&out) {
         Ok(done) => {
             for c in done.iter().filter(|c| c.dropped_partial) {
                 eprintln!(
@@ -272,18 +271,19 @@ pub fn fly<F: FswSection, P: Section>(
                     c.file.display()
                 );
             }
-            tables = crate::record_csv::RunTables::from(done);
-            true
+            Some(crate::record_csv::RunTables::from(done))
         }
         Err(e) => {
             problems.push(e);
-            false
+            None
         }
     };
+    let converted = tables.is_some();
     // From the tables the conversion kept; after a failed conversion, from whatever CSV
     // files it did write (the merge then names what is missing).
-    let merged = match (tables.truth.take(), tables.fsw.take()) {
-        (Some(truth), Some(fsw)) => merge_flight_tables(&out, &truth, &fsw),
+    let fsw_table = tables.as_ref().and_then(|t| t.fsw.as_ref());
+    let merged = match (tables.as_ref().and_then(|t| t.truth.as_ref()), fsw_table) {
+        (Some(truth), Some(fsw)) => merge_flight_tables(&out, truth, fsw),
         _ => merge_flight(&out),
     };
     let facts = match merged {
@@ -369,7 +369,7 @@ pub fn fly<F: FswSection, P: Section>(
     )
     .map_err(|e| FlyError::Flight(format!("cannot write summary.json: {e}")))?;
     // flight.mcap, plots/*.png, envelope.md from the records just merged (tests/src/output).
-    match crate::output::finish_run_outputs(&out, mcap) {
+    match crate::output::finish_run_outputs(&out, mcap, fsw_table) {
         // The CSVs hold every recorded value bit for bit and flight.mcap every bus message:
         // the binary records are redundant now (kept when anything made from them failed).
         Ok(_) if converted => crate::record_csv::remove_binary_records(&out),

@@ -34,6 +34,13 @@ impl RecordKind {
     }
 }
 
+/// The plant's truth record (the merge reads it: [`RunTables::truth`]).
+pub const PLANT_TRUTH_STEM: &str = "plant_truth";
+
+/// The FSW's record, telemetry and command per cycle (the merge and the envelope read it:
+/// [`RunTables::fsw`]).
+pub const FSW_RECORD_STEM: &str = "fsw_record";
+
 /// The FSW's ground-command record: written only with `[ros2] ground_commands = true` (the
 /// FSW then has an inbox); without, there is no such file, no CSV and no mcap channel.
 pub const GROUND_COMMANDS_STEM: &str = "fsw_ground_commands";
@@ -42,7 +49,7 @@ pub const GROUND_COMMANDS_STEM: &str = "fsw_ground_commands";
 /// commands only when the FSW takes them).
 pub const RECORDS: [RecordKind; 8] = [
     RecordKind {
-        stem: "plant_truth",
+        stem: PLANT_TRUTH_STEM,
         convert: record_to_csv_and_table::<PlantTruth>,
     },
     RecordKind {
@@ -54,7 +61,7 @@ pub const RECORDS: [RecordKind; 8] = [
         convert: record_to_csv::<Health>,
     },
     RecordKind {
-        stem: "fsw_record",
+        stem: FSW_RECORD_STEM,
         convert: record_to_csv_and_table::<FswRecord>,
     },
     RecordKind {
@@ -142,8 +149,11 @@ fn rows_to_csv<T: RecordRow>(
         .map_err(|e| format!("{}: {e}", bin.display()))?;
     let write_err = |e: std::io::Error| format!("{}: {e}", csv.display());
     let mut out = BufWriter::with_capacity(1 << 20, std::fs::File::create(csv).map_err(write_err)?);
-    if let Some(first) = rows.first() {
-        let names = crate::record_row::row_names(first).map_err(|e| e.to_string())?;
+    let names = match rows.first() {
+        Some(first) => crate::record_row::row_names(first).map_err(|e| e.to_string())?,
+        None => Vec::new(),
+    };
+    if !rows.is_empty() {
         let extra = readable.map_or(String::new(), |x| format!(",{}", x.names));
         writeln!(out, "{}{extra}", names.join(",")).map_err(write_err)?;
     }
@@ -154,7 +164,7 @@ fn rows_to_csv<T: RecordRow>(
         crate::record_row::write_row(r, &mut line)
             .map_err(|e| format!("{}: {e}", bin.display()))?;
         if keep_table {
-            let mut values = Vec::with_capacity(table_rows.first().map_or(0, Vec::len));
+            let mut values = Vec::with_capacity(names.len());
             crate::record_row::row_values(r, &mut values)
                 .map_err(|e| format!("{}: {e}", bin.display()))?;
             table_rows.push(values);
@@ -167,14 +177,8 @@ fn rows_to_csv<T: RecordRow>(
         out.write_all(line.as_bytes()).map_err(write_err)?;
     }
     out.flush().map_err(write_err)?;
-    let table = match (keep_table, rows.first()) {
-        (false, _) => None,
-        (true, None) => Some(Table::default()),
-        (true, Some(first)) => Some(Table::from_rows(
-            crate::record_row::row_names(first).map_err(|e| e.to_string())?,
-            table_rows,
-        )),
-    };
+    // No rows: an empty table, as `Table::read` of the empty CSV gives.
+    let table = keep_table.then(|| Table::from_rows(names, table_rows));
     Ok(Converted {
         file: bin.to_path_buf(),
         rows: rows.len() as u64,
@@ -197,10 +201,10 @@ impl From<Vec<Converted>> for RunTables {
         let mut t = Self::default();
         for c in done {
             let stem = c.file.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-            match stem {
-                "plant_truth" => t.truth = c.table,
-                "fsw_record" => t.fsw = c.table,
-                _ => {}
+            if stem == PLANT_TRUTH_STEM {
+                t.truth = c.table;
+            } else if stem == FSW_RECORD_STEM {
+                t.fsw = c.table;
             }
         }
         t

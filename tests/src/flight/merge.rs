@@ -9,6 +9,7 @@ use zulu_msgs::FlightPhase;
 
 use super::orbit::{elements, OrbitElements};
 use crate::record::Table;
+use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
 
 /// The columns of `flight.csv`, in order, named exactly as issue 5 lists them.
 pub const FLIGHT_COLUMNS: [&str; 44] = [
@@ -134,10 +135,6 @@ pub struct Insertion {
     pub orbit: OrbitElements,
 }
 
-fn stamp_s(t: &Table, row: &[f64]) -> Result<f64, String> {
-    Ok(row[t.col("stamp.sec")?] + row[t.col("stamp.nanosec")?] * 1e-9)
-}
-
 /// `v` in shortest round-trip form (zmij, as the record rows; several times faster than
 /// `{:?}`, and `flight.csv` has 43 floats a row).
 fn push_f64(out: &mut String, v: f64) {
@@ -146,8 +143,8 @@ fn push_f64(out: &mut String, v: f64) {
 
 /// Writes `flight.csv` into `dir` from `plant_truth.csv` and `fsw_record.csv`.
 pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
-    let truth = Table::read(&dir.join("plant_truth.csv"))?;
-    let fsw = Table::read(&dir.join("fsw_record.csv"))?;
+    let truth = Table::read(&dir.join(format!("{PLANT_TRUTH_STEM}.csv")))?;
+    let fsw = Table::read(&dir.join(format!("{FSW_RECORD_STEM}.csv")))?;
     merge_flight_tables(dir, &truth, &fsw)
 }
 
@@ -204,6 +201,7 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
         final_phase: String::new(),
         truncated_at_seq: None,
     };
+    let (csec, cnsec) = (truth.col("stamp.sec")?, truth.col("stamp.nanosec")?);
     let (cq, cqa) = (truth.col("qbar_psf")?, truth.col("qalpha_psf_deg")?);
     let (calt, cgam, cvi) = (
         truth.col("alt_ft")?,
@@ -225,7 +223,7 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
             break;
         };
         let trow = &truth.rows[ti];
-        let t = stamp_s(&truth, trow)?;
+        let t = trow[csec] + trow[cnsec] * 1e-9;
         let phase = FlightPhase::from_u8(frow[cphase] as u8)
             .map(|p| p.name())
             .unwrap_or("unknown");

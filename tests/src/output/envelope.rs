@@ -9,6 +9,7 @@ use std::path::Path;
 
 use super::flight_table::FlightTable;
 use crate::record::Table;
+use crate::record_csv::FSW_RECORD_STEM;
 
 /// One checked quantity of the envelope.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -65,19 +66,29 @@ fn min_over(v: &[f64], r: std::ops::Range<usize>) -> f64 {
 /// Evaluates every envelope row on the run in `dir` (`flight.csv`, `fsw_record.csv`,
 /// `summary.json`).
 pub fn evaluate(dir: &Path) -> Result<Vec<EnvelopeRow>, String> {
-    evaluate_flight(dir, &FlightTable::read(&dir.join("flight.csv"))?)
+    evaluate_flight(dir, &FlightTable::read(&dir.join("flight.csv"))?, None)
 }
 
-/// [`evaluate`] with the run's `flight.csv` already read (`ft`); reads `summary.json` and
-/// `fsw_record.csv` from `dir`.
-pub fn evaluate_flight(dir: &Path, ft: &FlightTable) -> Result<Vec<EnvelopeRow>, String> {
+/// [`evaluate`] with the run's `flight.csv` already read (`ft`), and its `fsw_record` too
+/// when the caller has it (`fsw`: the table the conversion kept), else read from `dir`;
+/// reads `summary.json` from `dir`.
+pub fn evaluate_flight(
+    dir: &Path,
+    ft: &FlightTable,
+    fsw: Option<&Table>,
+) -> Result<Vec<EnvelopeRow>, String> {
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("summary.json"))
             .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?,
     )
     .map_err(|e| format!("summary.json: {e}"))?;
-    let fsw = Table::read(&dir.join("fsw_record.csv"))?;
-    evaluate_tables(ft, &fsw, &summary)
+    match fsw {
+        Some(fsw) => evaluate_tables(ft, fsw, &summary),
+        None => {
+            let fsw = Table::read(&dir.join(format!("{FSW_RECORD_STEM}.csv")))?;
+            evaluate_tables(ft, &fsw, &summary)
+        }
+    }
 }
 
 /// [`evaluate`] on tables already read.

@@ -26,6 +26,7 @@ use zulu_msgs::{
     SensorFrame, Time,
 };
 
+use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
 use crate::record_file::{decode_message, RecordFile};
 use crate::record_types::GroundCommandRecord;
 
@@ -87,17 +88,17 @@ pub const SOURCES: [RecordSource; 6] = [
     },
     RecordSource {
         topic: Topic::ActuatorCommand,
-        stem: "fsw_record",
+        stem: FSW_RECORD_STEM,
         part: 1,
     },
     RecordSource {
         topic: Topic::FswTelemetry,
-        stem: "fsw_record",
+        stem: FSW_RECORD_STEM,
         part: 0,
     },
     RecordSource {
         topic: Topic::PlantTruth,
-        stem: "plant_truth",
+        stem: PLANT_TRUTH_STEM,
         part: 0,
     },
     RecordSource {

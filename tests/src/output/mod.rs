@@ -73,12 +73,17 @@ impl Drop for McapJob {
 /// the CSV record files, `flight.csv` and `summary.json` already there. The envelope is reported,
 /// not enforced (dispersed or short runs are not expected to meet it).
 pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
-    finish_run_outputs(dir, McapJob::start(dir))
+    finish_run_outputs(dir, McapJob::start(dir), None)
 }
 
 /// As [`write_run_outputs`], with `flight.mcap` already under way in `mcap`: the plots and
-/// the envelope are drawn while it is written.
-pub fn finish_run_outputs(dir: &Path, mcap: McapJob) -> Result<OutputReport, String> {
+/// the envelope are drawn while it is written. `fsw`: the run's `fsw_record` table when the
+/// caller already has it (the envelope then does not read `fsw_record.csv` again).
+pub fn finish_run_outputs(
+    dir: &Path,
+    mcap: McapJob,
+    fsw: Option<&crate::record::Table>,
+) -> Result<OutputReport, String> {
     let _ = std::fs::remove_file(dir.join("envelope.md"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));
     let table = flight_table::FlightTable::read(&dir.join("flight.csv"))?;
@@ -86,13 +91,13 @@ pub fn finish_run_outputs(dir: &Path, mcap: McapJob) -> Result<OutputReport, Str
     let (plots, envelope) = std::thread::scope(|scope| {
         let envelope = std::thread::Builder::new()
             .name("envelope".into())
-            .spawn_scoped(scope, || envelope::evaluate_flight(dir, &table));
+            .spawn_scoped(scope, || envelope::evaluate_flight(dir, &table, fsw));
         let plots = plots::write_plots(&table, &dir.join("plots"));
         let envelope = match envelope {
             Ok(handle) => handle
                 .join()
                 .unwrap_or_else(|_| Err("the envelope thread panicked".to_string())),
-            Err(_) => envelope::evaluate_flight(dir, &table),
+            Err(_) => envelope::evaluate_flight(dir, &table, fsw),
         };
         (plots, envelope)
     });
