@@ -301,9 +301,9 @@ def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
     it loses samples for good: a contiguous gap at the start (a CI run lost the first 36 s of
     /zulu/imu), or the rest of the flight (measured: a 0.4 s SIGSTOP of the monitor ends
     /zulu/imu at t = 29 s, often every topic; in real time the same stall loses nothing;
-    docs/ros2.md). That is the
-    monitor's loss, not the flight's: what the processes published is checked against what
-    arrived. A flight that publishes the wrong samples publishes them both times."""
+    docs/ros2.md). That is the monitor's loss, not the flight's: what the processes
+    published is checked against what arrived. A flight that publishes the wrong samples
+    publishes them both times."""
     # Second attempts in domains of their own (offsets 9, 13: unused elsewhere).
     if kind == "ros2_bus":
         config, sets, offsets = "nominal_ros2.toml", LOCKSTEP_RATES, (7, 9)
