@@ -30,16 +30,17 @@ impl Topic {
         Topic::PlantHealth,
     ];
 
-    /// Every topic: the bus ones and the ground station's.
-    pub const ALL: [Topic; 7] = [
-        Topic::SensorFrame,
-        Topic::ActuatorCommand,
-        Topic::FswTelemetry,
-        Topic::PlantTruth,
-        Topic::FswHealth,
-        Topic::PlantHealth,
-        Topic::GroundCommand,
-    ];
+    /// Every topic: the bus ones, then the ground station's. Built from [`Topic::BUS`] so
+    /// the two lists cannot drift apart.
+    pub const ALL: [Topic; 7] = {
+        let mut all = [Topic::GroundCommand; 7];
+        let mut i = 0;
+        while i < Topic::BUS.len() {
+            all[i] = Topic::BUS[i];
+            i += 1;
+        }
+        all
+    };
 
     /// The topic's name under the namespace.
     pub fn name(self) -> &'static str {
@@ -51,6 +52,46 @@ impl Topic {
             Topic::FswHealth => "fsw/health",
             Topic::PlantHealth => "plant/health",
             Topic::GroundCommand => "ground_command",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Topic;
+
+    /// The index of a topic in a list that must hold each variant once. The match has no
+    /// wildcard, so a new variant fails to compile here until it is placed in the lists.
+    fn slot(t: Topic) -> usize {
+        match t {
+            Topic::SensorFrame => 0,
+            Topic::ActuatorCommand => 1,
+            Topic::FswTelemetry => 2,
+            Topic::PlantTruth => 3,
+            Topic::FswHealth => 4,
+            Topic::PlantHealth => 5,
+            Topic::GroundCommand => 6,
+        }
+    }
+
+    #[test]
+    fn all_holds_every_topic_once_and_bus_all_but_the_ground_command() {
+        let mut seen = [0u32; Topic::ALL.len()];
+        for t in Topic::ALL {
+            seen[slot(t)] += 1;
+        }
+        assert_eq!(seen, [1; Topic::ALL.len()], "each topic once in Topic::ALL");
+        assert_eq!(Topic::ALL[..Topic::BUS.len()], Topic::BUS);
+        assert!(!Topic::BUS.contains(&Topic::GroundCommand));
+    }
+
+    #[test]
+    fn names_are_distinct_and_relative() {
+        for (i, a) in Topic::ALL.iter().enumerate() {
+            assert!(!a.name().starts_with('/'), "{a:?}");
+            for b in &Topic::ALL[i + 1..] {
+                assert_ne!(a.name(), b.name(), "{a:?} and {b:?}");
+            }
         }
     }
 }
