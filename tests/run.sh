@@ -19,6 +19,16 @@ if ((${#need_apt[@]})); then
   fi
 fi
 
+# A full disk fails the build in the linker (a CI run here: `ld terminated with signal 7 [Bus
+# error]`): say so first. Measured cold: 2.8 GB of target/ plus 1.2 GB for the ROS 2 venv.
+target_fs=${CARGO_TARGET_DIR:-.}
+mkdir -p "$target_fs"
+free_kb=$(df -Pk "$target_fs" | awk 'NR == 2 { print $4 }')
+if ((free_kb < 5 * 1024 * 1024)); then
+  echo "tests/run.sh: warning: only $((free_kb / 1024)) MB free on the file system of $target_fs;" \
+    "a cold build and the ROS 2 venv need about 4 GB (a full disk fails in the linker)" >&2
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 
