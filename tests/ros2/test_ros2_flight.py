@@ -15,8 +15,9 @@ The same suite runs against the two lockstep flights (the fixture is parametrize
 nodes `/zulu/fsw` and `/zulu/plant` (each exactly once) and every topic with its type are in
 the graph; the zulu_msgs and stock standard messages decode; values agree with the run's own
 flight.csv at matching stamps (altitude, attitude, phase transitions); every topic comes at
-its configured rate +/- 10% in sim time, from the stamps (lockstep flies ~50-150x faster than
-real time). The real-time flight checks the wall-clock receive rate of every topic at the
+its configured rate +/- 10% in sim time, from the stamps (the two lockstep flights are paced
+at WATCHED_SPEEDUP times real time, `run.lockstep_speedup_max`, as a user watching a lockstep
+flight live paces it). The real-time flight checks the wall-clock receive rate of every topic at the
 documented default rates, +/- 10%. The intruder changes nothing: the ROS 2 flight's
 flight.csv is byte-identical to the iceoryx2 one.
 
@@ -58,7 +59,16 @@ MONITOR_TOPICS = {  # on ROS 2 whenever the process has a ROS 2 side
 }
 # Lockstep flights fly at non-default rates (proving the keys work) that also keep the Python
 # monitor's load down; the real-time flight flies the defaults (docs/ros2.md rate table).
-LOCKSTEP_RATES = ["ros2.telemetry_rate_hz=25", "ros2.truth_rate_hz=20",
+# The watched lockstep flights run at most this many times faster than real time (16 s each).
+# Unpaced, a lockstep flight published ~25,000 monitoring samples a wall second, more than
+# this Python monitor takes on a shared 2-core VM: a CI run lost half of /zulu/imu in both of
+# its attempts (the RustDDS writers' 8192-sample reliable window filled behind the stalled
+# reader, then refused). At 20x the same flight is ~4,000-8,000 samples a second, and the
+# window holds a stall of one to two seconds. The flight itself is the unpaced one, bit for
+# bit (tests/tests/flights.rs).
+WATCHED_SPEEDUP = 20
+LOCKSTEP_RATES = [f"run.lockstep_speedup_max={WATCHED_SPEEDUP}",
+                  "ros2.telemetry_rate_hz=25", "ros2.truth_rate_hz=20",
                   "ros2.imu_rate_hz=50", "ros2.clock_rate_hz=10"]
 DEFAULT_RATES_HZ = {  # docs/ros2.md, launch_configs/README.md
     "/zulu/fsw_telemetry": 50.0, "/zulu/plant_truth": 50.0, "/zulu/imu": 100.0,
@@ -293,10 +303,10 @@ def flight(kind: str, zulu, tmp_path_factory) -> Watched:
 
 
 def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
-    """A lockstep flight, flown a second time (and said so) if this monitor received fewer
-    samples of a topic than the flight published, or a ROS 2 side could not publish some
-    (refused by a full reliable window, dropped at the tap). A lockstep flight publishes ~25,000
-    monitoring samples a wall second; when this shared 2-core VM deschedules the Python
+    """A lockstep flight paced at WATCHED_SPEEDUP, flown a second time (and said so) if this
+    monitor received fewer samples of a topic than the flight published, or a ROS 2 side could
+    not publish some (refused by a full reliable window, dropped at the tap). An unpaced
+    lockstep flight publishes ~25,000 monitoring samples a wall second; when this shared 2-core VM deschedules the Python
     monitor (its DDS threads too) once the flight is under way, RustDDS's reliable stream to
     it loses samples for good: a contiguous gap at the start (a CI run lost the first 36 s of
     /zulu/imu), or the rest of the flight (measured: a 0.4 s SIGSTOP of the monitor ends
@@ -561,6 +571,16 @@ def test_realtime_flight_delivers_every_topic_at_its_default_rate(realtime_fligh
 
 
 # --- the intruder ------------------------------------------------------------------------
+
+def test_the_watched_lockstep_flights_were_paced(watched_flight):
+    """The pace the monitor relies on was in force: the plant's paced frame is a frame over
+    WATCHED_SPEEDUP, and the flight took at least its frames' paced time (pacing only waits)."""
+    plant = json.loads((watched_flight.out / "plant_stats.json").read_text())
+    frame_ns = 1e9 / watched_flight.config["fsw"]["rate_hz"]
+    assert plant["pace_period_ns"] == round(frame_ns / WATCHED_SPEEDUP), plant
+    paced_s = (plant["frames"] - 1) * plant["pace_period_ns"] * 1e-9
+    assert watched_flight.wall_s >= paced_s, (watched_flight.wall_s, paced_s)
+
 
 def test_an_intruder_on_the_bus_topics_changes_nothing(zulu_bin, tmp_path_factory):
     """Forged frames and commands from another ROS 2 node reached neither process: the ROS 2

@@ -120,6 +120,63 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
 }
 
 #[test]
+fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
+    // `run.lockstep_speedup_max`: 8 s of flight at no more than 20x real time (0.4 s of wall
+    // clock at the least), with a 200 ms stall of the FSW at t = 5 s: behind its pace by
+    // more than LockstepPace::CATCH_UP_NS, the schedule restarts instead of bursting.
+    let (unpaced, paced) = (out_dir("pace_unpaced"), out_dir("pace_paced"));
+    let o = fly("nominal_iox2.toml", &unpaced, &["run.duration_s=8"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let started = Instant::now();
+    let o = fly(
+        "nominal_iox2.toml",
+        &paced,
+        &[
+            "run.duration_s=8",
+            "run.lockstep_speedup_max=20",
+            "timing.inject_stall_at_s=5",
+            "timing.inject_stall_ms=200",
+        ],
+    );
+    let wall = started.elapsed();
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    // 800 frames, each released at least 0.5 ms after the one before: a lower bound that
+    // holds however loaded the machine is (pacing only ever waits).
+    assert!(
+        wall >= Duration::from_millis(799 / 2),
+        "8 s at 20x flew in {wall:?}"
+    );
+    let text = std::fs::read_to_string(paced.join("plant_stats.json")).unwrap();
+    let plant: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(plant["pace_period_ns"], 500_000, "{plant}");
+    assert!(
+        plant["pace_reanchors"].as_u64().unwrap() >= 1,
+        "the 200 ms stall did not restart the pace: {plant}"
+    );
+    let (a, b) = (
+        std::fs::read(unpaced.join("flight.csv")).unwrap(),
+        std::fs::read(paced.join("flight.csv")).unwrap(),
+    );
+    assert!(a == b, "the paced flight differs from the unpaced one");
+    // Out of range: refused before anything flies, naming the key and what is allowed.
+    let o = fly(
+        "nominal_iox2.toml",
+        &paced,
+        &["run.lockstep_speedup_max=0.02"],
+    );
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("run.lockstep_speedup_max") && err.contains("lockstep_frame_timeout_ms"),
+        "{err}"
+    );
+    for d in [unpaced, paced] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
 fn lockstep_processes_run_at_the_configured_nice_value() {
     // `[cores] lockstep_nice` (default -10) for both processes, recorded in their stats; 0
     // leaves the nice they were started with. Without CAP_SYS_NICE the processes say so and

@@ -5,9 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
-    sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
-    PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
+    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
+    PeerEvent, PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 pub use zulu::record_types::FswRecord;
@@ -192,7 +192,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
             Mode::Lockstep => {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
-                let w = poll_until(deadline, lc.lockstep_yield, || match sensors.try_recv() {
+                let w = poll_lockstep(lc, deadline, || match sensors.try_recv() {
                     Ok(Some(f)) => match reoffers.answer_again(&f) {
                         Some(cmd) => {
                             stats.frames_reoffered += 1;

@@ -5,9 +5,9 @@ use std::path::Path;
 use serde::Serialize;
 use zulu::config::Mode;
 use zulu::proc::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_rt, poll_until,
-    sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap, PeerEvent,
-    PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
+    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
+    MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 use zulu::record_types::PlantTiming;
@@ -35,6 +35,11 @@ pub struct PlantStats {
     /// Lockstep: answers equal to the command last taken (the FSW answers a frame the
     /// watchdog offered again with the command it already sent): passed over.
     pub answers_repeated: u64,
+    /// Lockstep at `run.lockstep_speedup_max`: the wall-clock period of a paced frame (ns;
+    /// 0: unpaced), and the times the flight fell so far behind its pace that the schedule
+    /// restarted instead of catching up in a burst.
+    pub pace_period_ns: u64,
+    pub pace_reanchors: u64,
     pub insertion_time_s: Option<f64>,
     pub end_time_s: f64,
     pub end_reason: String,
@@ -144,6 +149,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut last_accepted: Option<u64> = None;
     let mut last_taken: Option<ActuatorCommand> = None;
     let mut next_progress_s = 0.0;
+    let mut pace = LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max);
     let mut k: u64 = 0;
     let end_reason = loop {
         if stop_requested() {
@@ -152,6 +158,8 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let release_ns = lc.frame_release_ns(k);
         if lc.mode == Mode::Realtime {
             sleep_until_ns(release_ns, stop_requested);
+        } else if let Some(p) = pace.as_mut() {
+            sleep_until_ns(p.release_ns(monotonic_ns()), stop_requested);
         }
         let (frame, truth) = model.sensors_and_truth();
         ep.sensors.publish(&frame).map_err(bus)?;
@@ -213,7 +221,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) = poll_until(deadline, lc.lockstep_yield, || take(&mut stats)) {
+                if let Some(c) = poll_lockstep(lc, deadline, || take(&mut stats)) {
                     break Some(c);
                 }
                 if stop_requested() || bus_err.borrow().is_some() {
@@ -343,6 +351,10 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     stats.rejected_total = stats.rejected.total();
     stats.peer_timeouts = watch.timeouts;
     stats.peer_recoveries = watch.recoveries;
+    if let Some(p) = &pace {
+        stats.pace_period_ns = p.period_ns();
+        stats.pace_reanchors = p.reanchors;
+    }
     stats.truth_records_dropped = truth_rec.dropped();
     stats.sensor_records_dropped = sensor_rec.dropped();
     stats.monitor_dropped = tap.as_ref().map_or(0, |t| t.dropped());

@@ -158,6 +158,23 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
             "us (at most half a frame)",
         )
         .map_err(Checked::Range)?;
+        // A paced lockstep frame must be well inside the lockstep watchdog's frame, or every
+        // paced gap between two frames would count as a silent peer.
+        if self.run.lockstep_speedup_max != 0.0 {
+            let timeout_ms = self.run.lockstep_frame_timeout_ms;
+            let min =
+                (2.0 * self.frame_dt_s() * 1e3 / timeout_ms).max(sections::LOCKSTEP_SPEEDUP_MIN);
+            in_range(
+                "run.lockstep_speedup_max",
+                self.run.lockstep_speedup_max,
+                min,
+                sections::LOCKSTEP_SPEEDUP_MAX,
+                &format!(
+                    "x real time (a paced frame at most half of run.lockstep_frame_timeout_ms = {timeout_ms} ms), or 0 (unpaced)"
+                ),
+            )
+            .map_err(Checked::Range)?;
+        }
         self.plant
             .check()
             .map_err(|r| Checked::Library("plant", r))?;

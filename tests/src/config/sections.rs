@@ -24,6 +24,11 @@ pub enum Mode {
     Realtime,
 }
 
+/// The range of `run.lockstep_speedup_max` when it paces (0 is unpaced): from slow motion
+/// to beyond what any machine flies unpaced (about 1,400x here).
+pub const LOCKSTEP_SPEEDUP_MIN: f64 = 0.01;
+pub const LOCKSTEP_SPEEDUP_MAX: f64 = 100_000.0;
+
 /// `[run]`: what to fly and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -40,6 +45,11 @@ pub struct RunConfig {
     /// Lockstep only: wall-clock time that counts as one missed frame when the peer is
     /// silent (ms). Lockstep frames have no wall-clock length of their own.
     pub lockstep_frame_timeout_ms: f64,
+    /// Lockstep only: the flight runs at most this many times faster than real time (the
+    /// plant releases frames no sooner than `frame / lockstep_speedup_max` apart); 0: as
+    /// fast as the machine allows. For watching a lockstep flight live with tools that
+    /// cannot take an unpaced one's sample rate. The flight itself is the same, bit for bit.
+    pub lockstep_speedup_max: f64,
     /// Each process publishes `Health` every this many frames (and on every state change).
     pub health_period_frames: u32,
     /// iceoryx2 file prefix of the run; empty: a unique one per run.
@@ -59,6 +69,7 @@ impl Default for RunConfig {
             coast_after_insertion_s: 2.0,
             peer_timeout_frames: 3,
             lockstep_frame_timeout_ms: 500.0,
+            lockstep_speedup_max: 0.0,
             health_period_frames: 10,
             prefix: String::new(),
             progress_period_s: 20.0,
@@ -91,6 +102,15 @@ impl RunConfig {
             60_000.0,
             "ms",
         )?;
+        if self.lockstep_speedup_max != 0.0 {
+            in_range(
+                "run.lockstep_speedup_max",
+                self.lockstep_speedup_max,
+                LOCKSTEP_SPEEDUP_MIN,
+                LOCKSTEP_SPEEDUP_MAX,
+                "x real time, or 0 (unpaced)",
+            )?;
+        }
         in_range(
             "run.health_period_frames",
             self.health_period_frames as f64,

@@ -33,6 +33,8 @@ pub struct LoopConfig {
     /// Wall-clock length of one frame for the peer watchdog (ns).
     pub watchdog_frame_ns: u64,
     pub health_period_frames: u32,
+    /// Lockstep: `run.lockstep_speedup_max` (0: unpaced; [`super::LockstepPace`]).
+    pub lockstep_speedup_max: f64,
     pub connect_timeout_ns: u64,
     /// CLOCK_MONOTONIC of frame 0's release (real time).
     pub epoch_ns: u64,
@@ -86,6 +88,10 @@ impl LoopConfig {
             peer_timeout_frames: cfg.run.peer_timeout_frames,
             watchdog_frame_ns,
             health_period_frames: cfg.run.health_period_frames,
+            lockstep_speedup_max: match cfg.run.mode {
+                Mode::Lockstep => cfg.run.lockstep_speedup_max,
+                Mode::Realtime => 0.0,
+            },
             connect_timeout_ns: (cfg.run.connect_timeout_s * 1e9) as u64,
             epoch_ns,
             fsw_lead_ns: (cfg.timing.fsw_lead_us * 1e3) as u64,

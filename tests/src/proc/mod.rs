@@ -5,6 +5,7 @@ mod clock;
 mod decimate;
 mod event_log;
 mod health;
+mod lockstep_pace;
 mod loop_config;
 mod monitor_tap;
 mod peer;
@@ -19,6 +20,7 @@ pub use clock::{monotonic_ns, sleep_until_ns};
 pub use decimate::Decimator;
 pub use event_log::{say, EventLog};
 pub use health::{HealthReporter, PeerStats};
+pub use lockstep_pace::LockstepPace;
 pub use loop_config::{LoopConfig, Role};
 pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
@@ -95,6 +97,36 @@ pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option
     let spin_until_ns = monotonic_ns() + HANDSHAKE_SPIN_NS;
     poll_rt(spin_until_ns, deadline_ns, HANDSHAKE_NAP_NS, poll)
 }
+
+/// Lockstep wait for the peer's message, up to `deadline_ns`. Unpaced: [`poll_until`] (the
+/// peer answers within microseconds; a nap would cost more than the frame). Paced
+/// (`run.lockstep_speedup_max`) at [`PACED_NAP_MIN_PERIOD_NS`] a frame or longer: [`poll_rt`],
+/// a [`PACED_SPIN_NS`] spin then naps, so the two loops leave the CPU to the flight's watchers
+/// (rclpy, ros2 tools: the reason to pace) through each paced gap instead of spinning in it.
+pub fn poll_lockstep<T>(
+    lc: &LoopConfig,
+    deadline_ns: u64,
+    poll: impl FnMut() -> Option<T>,
+) -> Option<T> {
+    match LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max) {
+        Some(p) if p.period_ns() >= PACED_NAP_MIN_PERIOD_NS => poll_rt(
+            monotonic_ns() + PACED_SPIN_NS,
+            deadline_ns,
+            RT_PEER_NAP_NS,
+            poll,
+        ),
+        _ => poll_until(deadline_ns, lc.lockstep_yield, poll),
+    }
+}
+
+/// Paced lockstep: the shortest paced frame whose waits nap ([`poll_lockstep`]); 40x real
+/// time at 100 Hz. A nap here overshoots by about 60 us, well inside such a frame; shorter
+/// frames spin as unpaced ones do.
+pub const PACED_NAP_MIN_PERIOD_NS: u64 = 250_000;
+
+/// Paced lockstep: how long a wait spins before it naps (ns): covers a peer that answers at
+/// once (the FSW's command, 3 us of compute after the frame).
+pub const PACED_SPIN_NS: u64 = 20_000;
 
 /// Real time: the poll period of a process's wait for its peer's message once the spin is
 /// over (the FSW's for the sensor frame, the plant's for the command): [`poll_rt`]'s `nap_ns`.
