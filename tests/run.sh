@@ -21,10 +21,11 @@ fi
 
 # A full disk fails the build in the linker (a CI run here: `ld terminated with signal 7 [Bus
 # error]`): say so first. Measured cold: 2.8 GB of target/ plus 1.2 GB for the ROS 2 venv.
+# Only a warning: it never stops the run (nothing here may fail under set -e).
 target_fs=${CARGO_TARGET_DIR:-.}
-mkdir -p "$target_fs"
-free_kb=$(df -Pk "$target_fs" | awk 'NR == 2 { print $4 }')
-if ((free_kb < 5 * 1024 * 1024)); then
+while [[ ! -d $target_fs ]]; do target_fs=$(dirname "$target_fs"); done
+free_kb=$(df -Pk "$target_fs" 2>/dev/null | awk 'NR == 2 { print $4 }') || free_kb=
+if [[ $free_kb =~ ^[0-9]+$ ]] && ((free_kb < 4 * 1024 * 1024)); then
   echo "tests/run.sh: warning: only $((free_kb / 1024)) MB free on the file system of $target_fs;" \
     "a cold build and the ROS 2 venv need about 4 GB (a full disk fails in the linker)" >&2
 fi

@@ -14,7 +14,7 @@ lockstep flights, sent by an rclpy "ground station" node that also forges actuat
   time) with its verdict on `/zulu/ground_command_verdict`; with ground commands off there is
   neither the record nor the channels.
 
-Lockstep flies 50-200x faster than the wall clock, so nothing here depends on when a command
+Lockstep (unpaced, with ROS 2 in the flight) flies 50-200x faster than the wall clock, so nothing here depends on when a command
 lands: each assertion is keyed on the frame where the FSW's own counters say it applied it.
 The ground station knows the flight's time from what it hears: the FSW telemetry on ROS 2
 and the launcher's progress lines. It publishes each batch once that time passes the batch's

@@ -121,9 +121,9 @@ class Watched:
         node = rclpy.create_node("zulu_flight_monitor", context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-        # Deep enough for a whole flight's stream of any topic (15,829 IMU samples): a lockstep
-        # flight publishes ~25,000 telemetry samples a wall second, so a reader history of
-        # 1000 was overwritten whenever this Python was descheduled for 40 ms, and a CI run
+        # Deep enough for a whole flight's stream of any topic (15,829 IMU samples): an unpaced
+        # lockstep flight publishes ~25,000 telemetry samples a wall second (the watched ones
+        # are paced: ~4,000-8,000), so a reader history of 1000 was overwritten whenever this Python was descheduled for 40 ms, and a CI run
         # lost every stage-1 telemetry sample that way (the DDS reader acknowledges what its
         # history holds; the writer never refused one).
         qos = QoSProfile(depth=READER_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
@@ -140,8 +140,8 @@ class Watched:
 
         def spin():
             # Takes every sample straight from each subscription (what the executor does per
-            # sample, without its per-sample wait set and coroutine): lockstep flights deliver
-            # tens of thousands of samples a second and this Python shares 2 cores with them.
+            # sample, without its per-sample wait set and coroutine): paced lockstep flights deliver
+            # thousands of samples a second and this Python shares 2 cores with them.
             last_graph = last_forge = 0.0
             while not stop.is_set():
                 idle = True
@@ -306,14 +306,14 @@ def lockstep_watched(kind: str, zulu, tmp_path_factory) -> Watched:
     """A lockstep flight paced at WATCHED_SPEEDUP, flown a second time (and said so) if this
     monitor received fewer samples of a topic than the flight published, or a ROS 2 side could
     not publish some (refused by a full reliable window, dropped at the tap). An unpaced
-    lockstep flight publishes ~25,000 monitoring samples a wall second; when this shared 2-core VM deschedules the Python
-    monitor (its DDS threads too) once the flight is under way, RustDDS's reliable stream to
-    it loses samples for good: a contiguous gap at the start (a CI run lost the first 36 s of
-    /zulu/imu), or the rest of the flight (measured: a 0.4 s SIGSTOP of the monitor ends
-    /zulu/imu at t = 29 s, often every topic; in real time the same stall loses nothing;
-    docs/ros2.md). That is the monitor's loss, not the flight's: what the processes
-    published is checked against what arrived. A flight that publishes the wrong samples
-    publishes them both times."""
+    lockstep flight publishes ~25,000 monitoring samples a wall second; when this shared
+    2-core VM deschedules the Python monitor (its DDS threads too) once the flight is under
+    way, RustDDS's reliable stream to it loses samples for good: a contiguous gap at the start
+    (a CI run lost the first 36 s of /zulu/imu), or the rest of the flight (measured: a 0.4 s
+    SIGSTOP of the monitor ends /zulu/imu at t = 29 s, often every topic; in real time, or
+    paced at 20x, a stall of that length loses nothing; docs/ros2.md). That is the monitor's
+    loss, not the flight's: what the processes published is checked against what arrived. A
+    flight that publishes the wrong samples publishes them both times."""
     # Second attempts in domains of their own (offsets 9, 13: unused elsewhere).
     if kind == "ros2_bus":
         config, sets, offsets = "nominal_ros2.toml", LOCKSTEP_RATES, (7, 9)

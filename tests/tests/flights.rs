@@ -121,9 +121,10 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
 
 #[test]
 fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
-    // `run.lockstep_speedup_max`: 8 s of flight at no more than 20x real time (0.4 s of wall
-    // clock at the least), with a 200 ms stall of the FSW at t = 5 s: behind its pace by
-    // more than LockstepPace::CATCH_UP_NS, the schedule restarts instead of bursting.
+    // `run.lockstep_speedup_max`: 8 s of flight at no more than 4x real time (2 s of wall
+    // clock at the least, against ~0.5 s unpaced with everything around the flight), with a
+    // 200 ms stall of the FSW at t = 5 s: behind its pace by more than
+    // LockstepPace::CATCH_UP_NS, the schedule restarts instead of bursting.
     let (unpaced, paced) = (out_dir("pace_unpaced"), out_dir("pace_paced"));
     let o = fly("nominal_iox2.toml", &unpaced, &["run.duration_s=8"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -133,7 +134,7 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
         &paced,
         &[
             "run.duration_s=8",
-            "run.lockstep_speedup_max=20",
+            "run.lockstep_speedup_max=4",
             "timing.inject_stall_at_s=5",
             "timing.inject_stall_ms=200",
         ],
@@ -141,15 +142,15 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
     let wall = started.elapsed();
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
-    // 800 frames, each released at least 0.5 ms after the one before: a lower bound that
+    // 800 frames, each released at least 2.5 ms after the one before: a lower bound that
     // holds however loaded the machine is (pacing only ever waits).
     assert!(
-        wall >= Duration::from_millis(799 / 2),
-        "8 s at 20x flew in {wall:?}"
+        wall >= Duration::from_micros(799 * 2500),
+        "8 s at 4x flew in {wall:?}"
     );
     let text = std::fs::read_to_string(paced.join("plant_stats.json")).unwrap();
     let plant: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(plant["pace_period_ns"], 500_000, "{plant}");
+    assert_eq!(plant["pace_period_ns"], 2_500_000, "{plant}");
     assert!(
         plant["pace_reanchors"].as_u64().unwrap() >= 1,
         "the 200 ms stall did not restart the pace: {plant}"

@@ -7,7 +7,7 @@ use zulu::config::Mode;
 use zulu::proc::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
     poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
-    PeerEvent, PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
+    PeerEvent, PeerStats, PeerWatch, RtStatus, PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 pub use zulu::record_types::FswRecord;
@@ -52,7 +52,7 @@ pub struct FswStats {
 /// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
 /// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
 /// arrives (not two), and the plant's Finished, sent once after its last frame, is still seen
-/// within a few microseconds. The count runs across frames, so the heartbeats (one every
+/// within a few microseconds (unpaced; a paced wait naps, and then within about 0.5 ms). The count runs across frames, so the heartbeats (one every
 /// `health_period_frames`) are drained as they come.
 const PLANT_HEALTH_EVERY_POLLS: u64 = 64;
 
@@ -192,42 +192,44 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
             Mode::Lockstep => {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
                 let mut bus_err = None;
-                let w = poll_lockstep(lc, deadline, || match sensors.try_recv() {
-                    Ok(Some(f)) => match reoffers.answer_again(&f) {
-                        Some(cmd) => {
-                            stats.frames_reoffered += 1;
-                            if stats.frames_reoffered == 1 {
-                                log.say(format!(
+                let w = poll_lockstep(lc, deadline, PACED_FRAME_SPIN_NS, || {
+                    match sensors.try_recv() {
+                        Ok(Some(f)) => match reoffers.answer_again(&f) {
+                            Some(cmd) => {
+                                stats.frames_reoffered += 1;
+                                if stats.frames_reoffered == 1 {
+                                    log.say(format!(
                                     "fsw: frame {} offered again (the plant's watchdog: the answer was late): answered again, not stepped again",
                                     f.seq
                                 ));
+                                }
+                                // The plant is talking; a refused repeat loses nothing the plant
+                                // has not had (or will not be offered again): counted, not fatal.
+                                if watch.heard(monotonic_ns()) == Some(PeerEvent::Recovered) {
+                                    log.say(format!(
+                                        "fsw: plant back at t = {:.2} s",
+                                        f.stamp.as_secs_f64()
+                                    ));
+                                }
+                                published.check(
+                                    "command (answered again)",
+                                    commands.publish(&cmd),
+                                    &mut log,
+                                );
+                                None
                             }
-                            // The plant is talking; a refused repeat loses nothing the plant
-                            // has not had (or will not be offered again): counted, not fatal.
-                            if watch.heard(monotonic_ns()) == Some(PeerEvent::Recovered) {
-                                log.say(format!(
-                                    "fsw: plant back at t = {:.2} s",
-                                    f.stamp.as_secs_f64()
-                                ));
-                            }
-                            published.check(
-                                "command (answered again)",
-                                commands.publish(&cmd),
-                                &mut log,
-                            );
-                            None
+                            None => Some(Wake::Frame(f)),
+                        },
+                        Ok(None) => {
+                            empty_polls += 1;
+                            (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
+                                && plant_finished(&mut plant_health))
+                            .then_some(Wake::PlantFinished)
                         }
-                        None => Some(Wake::Frame(f)),
-                    },
-                    Ok(None) => {
-                        empty_polls += 1;
-                        (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
-                            && plant_finished(&mut plant_health))
-                        .then_some(Wake::PlantFinished)
-                    }
-                    Err(e) => {
-                        bus_err = Some(e.to_string());
-                        Some(Wake::PlantFinished)
+                        Err(e) => {
+                            bus_err = Some(e.to_string());
+                            Some(Wake::PlantFinished)
+                        }
                     }
                 });
                 if let Some(e) = bus_err {

@@ -32,8 +32,8 @@ impl Topic {
 
     /// Every topic: the bus ones, then the ground station's. Built from [`Topic::BUS`] so
     /// the two lists cannot drift apart.
-    pub const ALL: [Topic; 7] = {
-        let mut all = [Topic::GroundCommand; 7];
+    pub const ALL: [Topic; Topic::BUS.len() + 1] = {
+        let mut all = [Topic::GroundCommand; Topic::BUS.len() + 1];
         let mut i = 0;
         while i < Topic::BUS.len() {
             all[i] = Topic::BUS[i];

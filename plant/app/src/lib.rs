@@ -2,8 +2,8 @@
 //!
 //! Per frame k the plant publishes sensor frame k (and its truth, recorded), waits for the
 //! FSW's answer to frame k, and integrates frame k with it:
-//! * lockstep: it waits as long as the FSW takes (busy-poll), so the flight is a pure
-//!   function of the config;
+//! * lockstep: it waits as long as the FSW takes (busy-poll; naps between polls when paced,
+//!   `run.lockstep_speedup_max`), so the flight is a pure function of the config;
 //! * real time: frame k starts at `epoch + k dt` on CLOCK_MONOTONIC; a command that is not
 //!   back before the next frame is a deadline miss and the last command is held.
 //!

@@ -7,7 +7,7 @@ use zulu::config::Mode;
 use zulu::proc::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
     poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
-    MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus, RT_PEER_NAP_NS,
+    MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
 };
 use zulu::record::RecordSink;
 use zulu::record_types::PlantTiming;
@@ -161,6 +161,10 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         } else if let Some(p) = pace.as_mut() {
             sleep_until_ns(p.release_ns(monotonic_ns()), stop_requested);
         }
+        // A stop that came during the sleep: no frame after it.
+        if stop_requested() {
+            break "stopped by signal".to_string();
+        }
         let (frame, truth) = model.sensors_and_truth();
         ep.sensors.publish(&frame).map_err(bus)?;
         let published_ns = monotonic_ns();
@@ -221,7 +225,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) = poll_lockstep(lc, deadline, || take(&mut stats)) {
+                if let Some(c) =
+                    poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || take(&mut stats))
+                {
                     break Some(c);
                 }
                 if stop_requested() || bus_err.borrow().is_some() {

@@ -25,7 +25,7 @@ pub enum Mode {
 }
 
 /// The range of `run.lockstep_speedup_max` when it paces (0 is unpaced): from slow motion
-/// to beyond what any machine flies unpaced (about 1,400x here).
+/// to beyond what any machine flies unpaced (about 1,400x here over iceoryx2 alone).
 pub const LOCKSTEP_SPEEDUP_MIN: f64 = 0.01;
 pub const LOCKSTEP_SPEEDUP_MAX: f64 = 100_000.0;
 

@@ -101,32 +101,38 @@ pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option
 /// Lockstep wait for the peer's message, up to `deadline_ns`. Unpaced: [`poll_until`] (the
 /// peer answers within microseconds; a nap would cost more than the frame). Paced
 /// (`run.lockstep_speedup_max`) at [`PACED_NAP_MIN_PERIOD_NS`] a frame or longer: [`poll_rt`],
-/// a [`PACED_SPIN_NS`] spin then naps, so the two loops leave the CPU to the flight's watchers
+/// a `spin_ns` spin then naps, so the two loops leave the CPU to the flight's watchers
 /// (rclpy, ros2 tools: the reason to pace) through each paced gap instead of spinning in it.
+/// `spin_ns`: [`PACED_ANSWER_SPIN_NS`] for the plant's wait on the answer,
+/// [`PACED_FRAME_SPIN_NS`] for the FSW's wait on the next frame.
 pub fn poll_lockstep<T>(
     lc: &LoopConfig,
     deadline_ns: u64,
+    spin_ns: u64,
     poll: impl FnMut() -> Option<T>,
 ) -> Option<T> {
     match LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max) {
-        Some(p) if p.period_ns() >= PACED_NAP_MIN_PERIOD_NS => poll_rt(
-            monotonic_ns() + PACED_SPIN_NS,
-            deadline_ns,
-            RT_PEER_NAP_NS,
-            poll,
-        ),
+        Some(p) if p.period_ns() >= PACED_NAP_MIN_PERIOD_NS => {
+            poll_rt(monotonic_ns() + spin_ns, deadline_ns, RT_PEER_NAP_NS, poll)
+        }
         _ => poll_until(deadline_ns, lc.lockstep_yield, poll),
     }
 }
 
-/// Paced lockstep: the shortest paced frame whose waits nap ([`poll_lockstep`]); 40x real
-/// time at 100 Hz. A nap here overshoots by about 60 us, well inside such a frame; shorter
-/// frames spin as unpaced ones do.
-pub const PACED_NAP_MIN_PERIOD_NS: u64 = 250_000;
+/// Paced lockstep: the shortest paced frame whose waits nap ([`poll_lockstep`]); 20x real
+/// time at 100 Hz. The FSW, napping when the frame comes, sees it up to a nap and its
+/// overshoot (~110 us here) late, and a frame must hold that and the plant's spin on the
+/// answer with room to spare; shorter frames spin as unpaced ones do.
+pub const PACED_NAP_MIN_PERIOD_NS: u64 = 500_000;
 
-/// Paced lockstep: how long a wait spins before it naps (ns): covers a peer that answers at
-/// once (the FSW's command, 3 us of compute after the frame).
-pub const PACED_SPIN_NS: u64 = 20_000;
+/// Paced lockstep, the plant's wait on the FSW's answer: spins longer than the FSW can take
+/// to see the frame from a nap and answer it (3 us of compute), so the plant does not nap
+/// too and the frame does not pay two naps.
+pub const PACED_ANSWER_SPIN_NS: u64 = 150_000;
+
+/// Paced lockstep, the FSW's wait on the next frame: a paced gap away, so a short spin (a
+/// frame the plant offers again comes at once) and then naps.
+pub const PACED_FRAME_SPIN_NS: u64 = 20_000;
 
 /// Real time: the poll period of a process's wait for its peer's message once the spin is
 /// over (the FSW's for the sensor frame, the plant's for the command): [`poll_rt`]'s `nap_ns`.
