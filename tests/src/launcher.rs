@@ -137,6 +137,9 @@ pub fn fly<F: FswSection, P: Section>(
     } else {
         RunPrefix::new(&cfg.run.prefix).map_err(FlyError::Config)?
     };
+    if let Some(note) = crate::config::unpaced_watch_note(&cfg.run, &cfg.ros2) {
+        eprintln!("{note}");
+    }
     install_stop_handler();
     // Real time: frame 0 after the processes' start-up, and after the ROS 2 monitoring wait.
     let epoch_ns =

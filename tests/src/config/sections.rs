@@ -407,3 +407,46 @@ impl CoresConfig {
         Ok(())
     }
 }
+
+/// What `zulu fly` says before an unpaced lockstep flight that publishes the ROS 2 monitoring
+/// topics (a ROS 2 bus, or `[ros2] monitor`): such a flight publishes them at tens of thousands
+/// of samples a wall second, and a live ROS 2 tool that falls behind loses samples for good (docs/ros2.md).
+/// `None` when paced, in real time, or with no monitoring topics.
+pub fn unpaced_watch_note(run: &RunConfig, ros2: &Ros2Config) -> Option<String> {
+    let monitored = run.transport == Transport::Ros2 || ros2.monitor;
+    (run.mode == Mode::Lockstep && run.lockstep_speedup_max == 0.0 && monitored).then(|| {
+        "zulu: note: an unpaced lockstep flight publishes its ROS 2 monitoring topics at \
+         tens of thousands of samples a wall second; a live ROS 2 tool that falls behind loses samples \
+         (flight.mcap holds them all). To watch it live, pace it: --set \
+         run.lockstep_speedup_max=20 (the same flight; docs/ros2.md)"
+            .to_string()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_watch_note_is_for_unpaced_lockstep_flights_with_monitoring_topics() {
+        let (mut run, mut ros2) = (RunConfig::default(), Ros2Config::default());
+        assert!(
+            unpaced_watch_note(&run, &ros2).is_none(),
+            "iceoryx2, no monitor"
+        );
+        ros2.monitor = true;
+        assert!(unpaced_watch_note(&run, &ros2)
+            .unwrap()
+            .contains("lockstep_speedup_max"));
+        run.lockstep_speedup_max = 20.0;
+        assert!(unpaced_watch_note(&run, &ros2).is_none(), "paced");
+        (run.lockstep_speedup_max, ros2.monitor) = (0.0, false);
+        run.transport = Transport::Ros2;
+        assert!(
+            unpaced_watch_note(&run, &ros2).is_some(),
+            "a ROS 2 bus always monitors"
+        );
+        run.mode = Mode::Realtime;
+        assert!(unpaced_watch_note(&run, &ros2).is_none(), "real time");
+    }
+}
