@@ -137,7 +137,7 @@ pub fn fly<F: FswSection, P: Section>(
     } else {
         RunPrefix::new(&cfg.run.prefix).map_err(FlyError::Config)?
     };
-    if let Some(note) = crate::config::unpaced_watch_note(&cfg.run, &cfg.ros2) {
+    for note in crate::config::pacing_notes(&cfg.run, &cfg.ros2) {
         eprintln!("{note}");
     }
     install_stop_handler();

@@ -18,7 +18,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 pub use check::{in_range, CheckError};
-pub use sections::unpaced_watch_note;
+pub use sections::pacing_notes;
 pub use sections::{
     CoresConfig, Mode, Ros2Config, RunConfig, TimingConfig, Transport, MAX_MONITOR_RATE_HZ,
     MIN_MONITOR_RATE_HZ,

@@ -408,11 +408,24 @@ impl CoresConfig {
     }
 }
 
-/// What `zulu fly` says before an unpaced lockstep flight that publishes the ROS 2 monitoring
-/// topics (a ROS 2 bus, or `[ros2] monitor`): such a flight publishes them at tens of thousands
-/// of samples a wall second, and a live ROS 2 tool that falls behind loses samples for good (docs/ros2.md).
-/// `None` when paced, in real time, or with no monitoring topics.
-pub fn unpaced_watch_note(run: &RunConfig, ros2: &Ros2Config) -> Option<String> {
+/// What `zulu fly` notes about the pacing before a flight (stderr; nothing is refused):
+/// * an unpaced lockstep flight that publishes the ROS 2 monitoring topics (a ROS 2 bus, or
+///   `[ros2] monitor`) publishes them at tens of thousands of samples a wall second, and a
+///   live ROS 2 tool that falls behind loses samples for good (docs/ros2.md);
+/// * `run.lockstep_speedup_max` does nothing in real time.
+pub fn pacing_notes(run: &RunConfig, ros2: &Ros2Config) -> Vec<String> {
+    let mut notes: Vec<String> = unpaced_watch_note(run, ros2).into_iter().collect();
+    if run.mode == Mode::Realtime && run.lockstep_speedup_max != 0.0 {
+        notes.push(format!(
+            "zulu: note: run.lockstep_speedup_max = {} is ignored: a real-time flight runs at \
+             real time",
+            run.lockstep_speedup_max
+        ));
+    }
+    notes
+}
+
+fn unpaced_watch_note(run: &RunConfig, ros2: &Ros2Config) -> Option<String> {
     let monitored = run.transport == Transport::Ros2 || ros2.monitor;
     (run.mode == Mode::Lockstep && run.lockstep_speedup_max == 0.0 && monitored).then(|| {
         "zulu: note: an unpaced lockstep flight publishes its ROS 2 monitoring topics at \
@@ -448,5 +461,12 @@ mod tests {
         );
         run.mode = Mode::Realtime;
         assert!(unpaced_watch_note(&run, &ros2).is_none(), "real time");
+        assert!(pacing_notes(&run, &ros2).is_empty());
+        run.lockstep_speedup_max = 20.0;
+        let notes = pacing_notes(&run, &ros2);
+        assert!(
+            notes.len() == 1 && notes[0].contains("ignored"),
+            "{notes:?}"
+        );
     }
 }
