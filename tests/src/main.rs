@@ -58,9 +58,9 @@ fn main() -> ExitCode {
                         );
                     }
                     eprintln!(
-                        "zulu: wall time {:.3} s ({:.0}x real time); outputs in {}",
+                        "zulu: wall time {:.3} s ({}x real time); outputs in {}",
                         r.wall_time_s,
-                        s["run"]["real_time_factor"].as_f64().unwrap_or(0.0),
+                        speed_text(s["run"]["real_time_factor"].as_f64().unwrap_or(0.0)),
                         r.out.display()
                     );
                     ExitCode::SUCCESS
@@ -75,5 +75,27 @@ fn main() -> ExitCode {
                 }
             }
         }
+    }
+}
+
+/// A real-time factor as the progress line shows it: whole for fast flights (1484x), two
+/// decimals below 10x, where a paced or real-time flight's 1.00x or slow-motion 0.50x would
+/// otherwise read as 1x or 0x.
+fn speed_text(factor: f64) -> String {
+    if factor >= 10.0 {
+        format!("{factor:.0}")
+    } else {
+        format!("{factor:.2}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn speed_text_keeps_the_digits_that_matter() {
+        assert_eq!(super::speed_text(1484.4), "1484");
+        assert_eq!(super::speed_text(19.6), "20");
+        assert_eq!(super::speed_text(0.4987), "0.50");
+        assert_eq!(super::speed_text(0.998), "1.00");
     }
 }
