@@ -16,6 +16,13 @@ fn fly(cfg: &str, out: &Path, sets: &[&str]) -> Output {
     common::fly(&config(cfg), out, sets)
 }
 
+/// Asserts that runs `a` and `b` wrote the same flight.csv, byte for byte; `why`: what it
+/// means if they did not.
+fn assert_same_flight_csv(a: &Path, b: &Path, why: &str) {
+    let read = |d: &Path| std::fs::read(d.join("flight.csv")).unwrap();
+    assert!(read(a) == read(b), "{why}");
+}
+
 /// flight.csv has exactly issue 5's columns, one row per FSW cycle.
 fn check_flight_csv(out: &Path, duration_s: f64) {
     let text = std::fs::read_to_string(out.join("flight.csv")).expect("flight.csv");
@@ -41,11 +48,10 @@ fn lockstep_flight_is_deterministic_byte_for_byte() {
     let ob = fly("nominal_iox2.toml", &b, &["run.duration_s=12"]);
     assert!(ob.status.success(), "{}", stderr(&ob));
     check_flight_csv(&a, 12.0);
-    let fa = std::fs::read(a.join("flight.csv")).unwrap();
-    let fb = std::fs::read(b.join("flight.csv")).unwrap();
-    assert!(
-        fa == fb,
-        "two lockstep runs of one config gave different flight.csv"
+    assert_same_flight_csv(
+        &a,
+        &b,
+        "two lockstep runs of one config gave different flight.csv",
     );
     let s = summary(&a);
     assert_eq!(s["rejected_frames"], 0, "{s}");
@@ -109,11 +115,11 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
     let s = summary(&stalled);
     assert_eq!(s["fsw_safe_mode_cycles"], 0, "{s}");
     assert_eq!(s["rejected_frames"], 0, "{s}");
-    let (a, b) = (
-        std::fs::read(calm.join("flight.csv")).unwrap(),
-        std::fs::read(stalled.join("flight.csv")).unwrap(),
+    assert_same_flight_csv(
+        &calm,
+        &stalled,
+        "the stalled flight differs from the calm one",
     );
-    assert!(a == b, "the stalled flight differs from the calm one");
     for d in [calm, stalled] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -155,11 +161,11 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
         plant["pace_reanchors"].as_u64().unwrap() >= 1,
         "the 200 ms stall did not restart the pace: {plant}"
     );
-    let (a, b) = (
-        std::fs::read(unpaced.join("flight.csv")).unwrap(),
-        std::fs::read(paced.join("flight.csv")).unwrap(),
+    assert_same_flight_csv(
+        &unpaced,
+        &paced,
+        "the paced flight differs from the unpaced one",
     );
-    assert!(a == b, "the paced flight differs from the unpaced one");
     // Out of range: refused before anything flies, naming the key and what is allowed.
     let o = fly(
         "nominal_iox2.toml",
@@ -369,11 +375,10 @@ fn iceoryx2_and_ros2_lockstep_flights_are_identical() {
     }
     assert!(!plant.contains("/health"), "{plant}");
     check_flight_csv(&b, 6.0);
-    let fa = std::fs::read(a.join("flight.csv")).unwrap();
-    let fb = std::fs::read(b.join("flight.csv")).unwrap();
-    assert!(
-        fa == fb,
-        "the same lockstep flight differs between iceoryx2 and ROS 2"
+    assert_same_flight_csv(
+        &a,
+        &b,
+        "the same lockstep flight differs between iceoryx2 and ROS 2",
     );
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
@@ -539,9 +544,7 @@ fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
         let n: u64 = health.unwrap().parse().unwrap();
         assert!((40..=45).contains(&n), "{line}");
     }
-    let fa = std::fs::read(a.join("flight.csv")).unwrap();
-    let fb = std::fs::read(b.join("flight.csv")).unwrap();
-    assert!(fa == fb, "the monitor changed the flight");
+    assert_same_flight_csv(&a, &b, "the monitor changed the flight");
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
     }
