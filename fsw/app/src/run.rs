@@ -52,8 +52,9 @@ pub struct FswStats {
 /// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
 /// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
 /// arrives (not two), and the plant's Finished, sent once after its last frame, is still seen
-/// within a few microseconds (unpaced; a paced wait naps, and then within about 0.5 ms). The count runs across frames, so the heartbeats (one every
-/// `health_period_frames`) are drained as they come.
+/// within a few microseconds (unpaced; a paced wait naps, and then within about 0.5 ms). The
+/// count runs across frames, so the heartbeats (one every `health_period_frames`) are drained
+/// as they come.
 const PLANT_HEALTH_EVERY_POLLS: u64 = 64;
 
 fn bus(e: BusError) -> String {

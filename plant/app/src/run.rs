@@ -152,16 +152,13 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut pace = LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max);
     let mut k: u64 = 0;
     let end_reason = loop {
-        if stop_requested() {
-            break "stopped by signal".to_string();
-        }
         let release_ns = lc.frame_release_ns(k);
         if lc.mode == Mode::Realtime {
             sleep_until_ns(release_ns, stop_requested);
         } else if let Some(p) = pace.as_mut() {
             sleep_until_ns(p.release_ns(monotonic_ns()), stop_requested);
         }
-        // A stop that came during the sleep: no frame after it.
+        // After the release sleep (none unpaced), so a stop during it sends no frame.
         if stop_requested() {
             break "stopped by signal".to_string();
         }

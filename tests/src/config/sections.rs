@@ -102,15 +102,7 @@ impl RunConfig {
             60_000.0,
             "ms",
         )?;
-        if self.lockstep_speedup_max != 0.0 {
-            in_range(
-                "run.lockstep_speedup_max",
-                self.lockstep_speedup_max,
-                LOCKSTEP_SPEEDUP_MIN,
-                LOCKSTEP_SPEEDUP_MAX,
-                "x real time, or 0 (unpaced)",
-            )?;
-        }
+        // run.lockstep_speedup_max: checked by LaunchConfig::check, against the frame length.
         in_range(
             "run.health_period_frames",
             self.health_period_frames as f64,

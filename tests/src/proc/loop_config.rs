@@ -35,6 +35,9 @@ pub struct LoopConfig {
     pub health_period_frames: u32,
     /// Lockstep: `run.lockstep_speedup_max` (0: unpaced; [`super::LockstepPace`]).
     pub lockstep_speedup_max: f64,
+    /// Lockstep: paced frames are long enough for the waits to nap
+    /// ([`super::poll_lockstep`], [`super::PACED_NAP_MIN_PERIOD_NS`]).
+    pub lockstep_naps: bool,
     pub connect_timeout_ns: u64,
     /// CLOCK_MONOTONIC of frame 0's release (real time).
     pub epoch_ns: u64,
@@ -79,6 +82,10 @@ impl LoopConfig {
             epoch_ns
         };
         let ros2 = ros2_in_run(&cfg.run, &cfg.ros2);
+        let lockstep_speedup_max = match cfg.run.mode {
+            Mode::Lockstep => cfg.run.lockstep_speedup_max,
+            Mode::Realtime => 0.0,
+        };
         Self {
             mode: cfg.run.mode,
             frame_dt_s,
@@ -88,10 +95,9 @@ impl LoopConfig {
             peer_timeout_frames: cfg.run.peer_timeout_frames,
             watchdog_frame_ns,
             health_period_frames: cfg.run.health_period_frames,
-            lockstep_speedup_max: match cfg.run.mode {
-                Mode::Lockstep => cfg.run.lockstep_speedup_max,
-                Mode::Realtime => 0.0,
-            },
+            lockstep_speedup_max,
+            lockstep_naps: super::LockstepPace::new(frame_ns, lockstep_speedup_max)
+                .is_some_and(|p| p.period_ns() >= super::PACED_NAP_MIN_PERIOD_NS),
             connect_timeout_ns: (cfg.run.connect_timeout_s * 1e9) as u64,
             epoch_ns,
             fsw_lead_ns: (cfg.timing.fsw_lead_us * 1e3) as u64,

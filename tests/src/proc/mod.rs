@@ -111,11 +111,10 @@ pub fn poll_lockstep<T>(
     spin_ns: u64,
     poll: impl FnMut() -> Option<T>,
 ) -> Option<T> {
-    match LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max) {
-        Some(p) if p.period_ns() >= PACED_NAP_MIN_PERIOD_NS => {
-            poll_rt(monotonic_ns() + spin_ns, deadline_ns, RT_PEER_NAP_NS, poll)
-        }
-        _ => poll_until(deadline_ns, lc.lockstep_yield, poll),
+    if lc.lockstep_naps {
+        poll_rt(monotonic_ns() + spin_ns, deadline_ns, RT_PEER_NAP_NS, poll)
+    } else {
+        poll_until(deadline_ns, lc.lockstep_yield, poll)
     }
 }
 
