@@ -1,9 +1,11 @@
 //! Bad launch configs are refused with the file, the key and what is allowed; the shipped
 //! configs load; `--set` takes the same keys through the same checks.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use zulu::config::{ConfigError, Mode, Transport, ZuluConfig};
+use zulu_harness::config::{ConfigError, Mode, Transport, ZuluConfig};
 
 fn configs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../launch_configs")
@@ -212,7 +214,7 @@ fn the_resolved_config_reloads_to_the_same_config() {
 #[test]
 fn zulu_fly_refuses_a_bad_config_with_exit_2_before_starting_anything() {
     let dir = std::env::temp_dir().join(format!("zulu_cfg_err_{}", std::process::id()));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_zulu"))
+    let out = std::process::Command::new(common::zulu())
         .args(["fly"])
         .arg(configs_dir().join("nominal_iox2.toml"))
         .arg("--out")

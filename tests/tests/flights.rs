@@ -408,7 +408,7 @@ fn a_restarted_fsw_is_picked_up_again() {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let cfg = zulu::config::ZuluConfig::load(&config("nominal_iox2.toml"), &sets).unwrap();
+    let cfg = zulu_harness::config::ZuluConfig::load(&config("nominal_iox2.toml"), &sets).unwrap();
     let cfg_path = dir.join("config.toml");
     std::fs::write(&cfg_path, cfg.to_toml()).unwrap();
     let prefix = zulu_bus::iox2::RunPrefix::unique();

@@ -14,8 +14,8 @@ use std::sync::Mutex;
 
 mod common;
 
-use zulu::output::flight_table::FlightTable;
-use zulu::record::Table;
+use zulu_harness::output::flight_table::FlightTable;
+use zulu_harness::table::Table;
 
 static ONE_FLIGHT_AT_A_TIME: Mutex<()> = Mutex::new(());
 

@@ -13,9 +13,9 @@ use std::sync::OnceLock;
 
 mod common;
 
-use zulu::output::envelope::{evaluate, EnvelopeRow};
-use zulu::output::flight_table::FlightTable;
-use zulu::output::golden;
+use zulu_harness::output::envelope::{evaluate, EnvelopeRow};
+use zulu_harness::output::flight_table::FlightTable;
+use zulu_harness::output::golden;
 
 struct Nominal {
     dir: PathBuf,
@@ -203,7 +203,7 @@ fn golden_time_history_and_summary() {
 #[test]
 fn plots_are_written_for_every_seed_figure() {
     let n = nominal();
-    let files = zulu::output::plots::plot_files();
+    let files = zulu_harness::output::plots::plot_files();
     assert_eq!(files.len(), 11, "Figs. 3.21 to 3.31");
     for f in files {
         let p = n.dir.join("plots").join(f);

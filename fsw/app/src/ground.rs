@@ -1,5 +1,5 @@
 //! Ground commands into the FSW loop (`[ros2] ground_commands = true`): the process's ROS 2
-//! side thread (`zulu::proc::Ros2Side`) takes them off DDS into a bounded lock-free inbox (a
+//! side thread (`zulu_runtime::Ros2Side`) takes them off DDS into a bounded lock-free inbox (a
 //! full inbox drops and counts). The loop never touches DDS for them: [`WithGroundCommands`]
 //! drains the inbox at each frame boundary, just before the flight computer steps the frame,
 //! so an accepted command shows in the very command that answers that frame. The flight
@@ -10,15 +10,15 @@
 
 use std::path::Path;
 
-use zulu::proc::{EventLog, Inbox};
-use zulu::record::RecordSink;
-use zulu::record_csv::{GROUND_COMMANDS_STEM, RECORD_EXT};
-use zulu::record_types::GroundCommandRecord;
 use zulu_fsw::ground_command::{GroundAction, GroundRejection};
 use zulu_msgs::{
     ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandCode, GroundCommandVerdict,
     GroundVerdictCode, SensorFrame,
 };
+use zulu_runtime::record::RecordSink;
+use zulu_runtime::record_types::GroundCommandRecord;
+use zulu_runtime::record_types::{record_path, stem};
+use zulu_runtime::{EventLog, Inbox};
 
 use crate::FlightComputer;
 
@@ -56,7 +56,7 @@ pub fn verdict_code(verdict: &GroundVerdict) -> GroundVerdictCode {
 
 /// The record file of the ground commands in the run directory `out`.
 fn ground_record_path(out: &Path) -> std::path::PathBuf {
-    out.join(format!("{GROUND_COMMANDS_STEM}.{RECORD_EXT}"))
+    record_path(out, stem::GROUND_COMMANDS)
 }
 
 /// Where the loop finds its ground commands: never blocks, never calls DDS.
@@ -117,7 +117,7 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
         };
         let dropped = record.dropped();
         if dropped > 0 {
-            zulu::proc::say(&format!(
+            zulu_runtime::say(&format!(
                 "fsw: {dropped} ground-command record(s) dropped (recorder queue full)"
             ));
         }
@@ -295,7 +295,7 @@ mod tests {
     }
 
     fn recorded(out: &Path) -> Vec<GroundCommandRecord> {
-        let file = zulu::record_file::RecordFile::read(&ground_record_path(out)).unwrap();
+        let file = zulu_runtime::record_file::RecordFile::read(&ground_record_path(out)).unwrap();
         let (rows, cut) = file.decode_rows::<GroundCommandRecord>().unwrap();
         assert!(!cut);
         rows

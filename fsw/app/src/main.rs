@@ -3,18 +3,18 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use zulu::config::{Mode, Transport, ZuluConfig};
-use zulu::proc::{
-    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
-};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::{BusNode, Topic};
-use zulu_fsw::{FlightSoftware, FswParams};
+use zulu_fsw::{FlightSoftware, FswConfig, FswParams};
 use zulu_fsw_app::{
     run_fsw_tapped, FlightComputer, GroundVerdict, WithGroundCommands, GROUND_QUEUE_CAPACITY,
 };
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
+use zulu_runtime::config::{Mode, ProcessConfig, ProcessTables, Transport};
+use zulu_runtime::{
+    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
+};
 
 /// The flight-software library as the process's flight computer.
 struct Fsw(FlightSoftware);
@@ -48,28 +48,29 @@ impl FlightComputer for Fsw {
 }
 
 fn run(args: &ProcArgs) -> Result<(), String> {
-    let cfg = ZuluConfig::load(&args.config, &[]).map_err(|e| e.to_string())?;
-    let lc = LoopConfig::new(&cfg, Role::Fsw, args.epoch_ns);
+    let cfg = ProcessConfig::<FswConfig>::load(&args.config, "fsw", FswConfig::validate)
+        .map_err(|e| e.to_string())?;
+    let lc = LoopConfig::new(&cfg.tables, Role::Fsw, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
-    if cfg.run.mode == Mode::Lockstep {
+    if cfg.tables.run.mode == Mode::Lockstep {
         if let Err(w) = set_lockstep_nice(lc.lockstep_nice) {
-            zulu::proc::say(&format!("fsw: warning: {w}"));
+            zulu_runtime::say(&format!("fsw: warning: {w}"));
         }
     }
     let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
-    let fc = Fsw(FlightSoftware::new(params, cfg.fsw.clone()).map_err(|e| e.to_string())?);
-    match cfg.run.transport {
+    let fc = Fsw(FlightSoftware::new(params, cfg.own.clone()).map_err(|e| e.to_string())?);
+    match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
             let prefix = RunPrefix::new(&args.prefix)?;
             let mut node = Iox2Node::open(&prefix, "fsw").map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg, Role::Fsw, None)?;
-            fly(&mut node, side, &cfg, fc, &lc, args)
+            let side = Ros2Side::new(&cfg.tables, Role::Fsw, None)?;
+            fly(&mut node, side, &cfg.tables, fc, &lc, args)
         }
         Transport::Ros2 => {
-            let mut node =
-                Ros2Node::open(ros2_node_config(&cfg, Role::Fsw)).map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg, Role::Fsw, Some(&node))?;
-            fly(&mut node, side, &cfg, fc, &lc, args)
+            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Fsw))
+                .map_err(|e| e.to_string())?;
+            let side = Ros2Side::new(&cfg.tables, Role::Fsw, Some(&node))?;
+            fly(&mut node, side, &cfg.tables, fc, &lc, args)
         }
     }
 }
@@ -81,7 +82,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
 fn fly<N: BusNode>(
     node: &mut N,
     mut side: Ros2Side,
-    cfg: &ZuluConfig,
+    cfg: &ProcessTables,
     fc: Fsw,
     lc: &LoopConfig,
     args: &ProcArgs,
@@ -91,7 +92,7 @@ fn fly<N: BusNode>(
     } else {
         None
     };
-    let lossless = lc.mode == zulu::config::Mode::Lockstep;
+    let lossless = lc.mode == zulu_runtime::config::Mode::Lockstep;
     let mut fc = WithGroundCommands::new(fc, inbox, &args.out, lossless)
         .map_err(|e| format!("ground-command log or record: {e}"))?;
     side.start()?;
@@ -107,7 +108,7 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            zulu::proc::say(&format!("fsw: error: {e}"));
+            zulu_runtime::say(&format!("fsw: error: {e}"));
             ExitCode::FAILURE
         }
     }

@@ -2,52 +2,21 @@
 
 use std::path::Path;
 
-use serde::Serialize;
-use zulu::config::Mode;
-use zulu::proc::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
-    PeerEvent, PeerStats, PeerWatch, RtStatus, PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
-};
-use zulu::record::RecordSink;
-pub use zulu::record_types::FswRecord;
-use zulu::record_types::FswTiming;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
+use zulu_runtime::config::Mode;
+use zulu_runtime::record::RecordSink;
+pub use zulu_runtime::record_types::FswRecord;
+use zulu_runtime::record_types::{record_path, stem, FswTiming};
+pub use zulu_runtime::stats::FswStats;
+use zulu_runtime::stats::{write_stats, FSW_STATS_FILE};
+use zulu_runtime::{
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
+    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
+    PeerEvent, PeerStats, PeerWatch, PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
+};
 
 use crate::{FlightComputer, Reoffers};
-
-/// What the FSW did, written to `fsw_stats.json` for the launcher.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct FswStats {
-    pub cycles: u64,
-    pub frames_stepped: u64,
-    pub safe_mode_entries: u64,
-    pub peer_timeouts: u64,
-    pub peer_recoveries: u64,
-    pub frames_skipped: u64,
-    /// Lockstep: copies of the frame last stepped (the plant's watchdog offers a frame again
-    /// when the answer is late) answered again with the command already sent for it, not
-    /// stepped again ([`crate::Reoffers`]).
-    pub frames_reoffered: u64,
-    pub overruns: u64,
-    /// Real time: releases that got no cycle of their own (an overrun, a late wake-up).
-    pub missed_releases: u64,
-    /// Real time: commands sent after the time their frame was due back at the plant (the
-    /// FSW's own view; the plant's `deadline_misses` is authoritative).
-    pub deadline_misses: u64,
-    /// Publishes the transport refused: counted, said once, not fatal (a lockstep command
-    /// excepted).
-    pub publish_failures: u64,
-    pub records_dropped: u64,
-    /// Heartbeats the health recorder could not take (real time only; lockstep waits).
-    pub health_records_dropped: u64,
-    /// Ground-command records the recorder could not take (real time only).
-    pub ground_records_dropped: u64,
-    pub max_cycle_time_ns: u64,
-    pub end_reason: String,
-    pub rt: RtStatus,
-}
 
 /// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
 /// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
@@ -120,7 +89,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     if lc.mode == Mode::Realtime {
         make_realtime(lc.fifo_priority, lc.sched_fifo, lc.mlockall, &mut stats.rt);
     } else {
-        stats.rt.sched_policy = "SCHED_OTHER";
+        stats.rt.sched_policy = "SCHED_OTHER".into();
     }
     stats.rt.nice = current_nice();
     for w in &stats.rt.warnings {
@@ -152,13 +121,15 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         ));
     }
     let lossless = lc.mode == Mode::Lockstep;
-    let mut rec = RecordSink::<FswRecord>::spawn(&out.join("fsw_record.rec"), 4096, lossless)
-        .map_err(|e| format!("fsw: cannot record into {}: {e}", out.display()))?;
-    let mut health_rec = RecordSink::<Health>::spawn(&out.join("fsw_health.rec"), 256, lossless)
-        .map_err(|e| format!("fsw: cannot record health: {e}"))?;
+    let mut rec =
+        RecordSink::<FswRecord>::spawn(&record_path(out, stem::FSW_RECORD), 4096, lossless)
+            .map_err(|e| format!("fsw: cannot record into {}: {e}", out.display()))?;
+    let mut health_rec =
+        RecordSink::<Health>::spawn(&record_path(out, stem::FSW_HEALTH), 256, lossless)
+            .map_err(|e| format!("fsw: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
-            RecordSink::<FswTiming>::spawn(&out.join("fsw_timing.rec"), 4096, false)
+            RecordSink::<FswTiming>::spawn(&record_path(out, stem::FSW_TIMING), 4096, false)
                 .map_err(|e| format!("fsw: cannot record timing: {e}"))?,
         ),
         Mode::Lockstep => None,
@@ -435,9 +406,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     if let Some(t) = timing_rec {
         t.finish().map_err(|e| format!("fsw: timing record: {e}"))?;
     }
-    let json = serde_json::to_string_pretty(&stats).unwrap_or_default();
-    std::fs::write(out.join("fsw_stats.json"), json)
-        .map_err(|e| format!("fsw: cannot write fsw_stats.json: {e}"))?;
+    write_stats(out, FSW_STATS_FILE, &stats).map_err(|e| format!("fsw: {e}"))?;
     Ok(stats)
 }
 

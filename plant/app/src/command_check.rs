@@ -2,6 +2,7 @@
 //! finite, in range. Everything else is rejected and counted by cause.
 
 use zulu_msgs::{ActuatorCommand, FlightPhase, Time};
+pub use zulu_runtime::stats::RejectCounts;
 
 /// Largest gimbal deflection a command may ask for (rad): far beyond the +/-5 deg travel
 /// (seed section 3.1) about the 0.7 deg mount, so only garbage is refused; the actuator
@@ -21,29 +22,17 @@ pub enum Rejection {
     Stale,
 }
 
-/// Rejected commands by cause.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
-pub struct RejectCounts {
-    pub non_finite: u64,
-    pub out_of_range: u64,
-    pub duplicate: u64,
-    pub out_of_order: u64,
-    pub stale: u64,
-}
-
-impl RejectCounts {
-    pub fn count(&mut self, r: Rejection) {
-        match r {
-            Rejection::NonFinite => self.non_finite += 1,
-            Rejection::OutOfRange => self.out_of_range += 1,
-            Rejection::Duplicate => self.duplicate += 1,
-            Rejection::OutOfOrder => self.out_of_order += 1,
-            Rejection::Stale => self.stale += 1,
-        }
-    }
-
-    pub fn total(&self) -> u64 {
-        self.non_finite + self.out_of_range + self.duplicate + self.out_of_order + self.stale
+impl Rejection {
+    /// Counts this rejection under its cause.
+    pub fn count_in(self, counts: &mut RejectCounts) {
+        let n = match self {
+            Rejection::NonFinite => &mut counts.non_finite,
+            Rejection::OutOfRange => &mut counts.out_of_range,
+            Rejection::Duplicate => &mut counts.duplicate,
+            Rejection::OutOfOrder => &mut counts.out_of_order,
+            Rejection::Stale => &mut counts.stale,
+        };
+        *n += 1;
     }
 }
 

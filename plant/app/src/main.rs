@@ -3,16 +3,16 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use zulu::config::{Mode, Transport, ZuluConfig};
-use zulu::proc::{
-    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
-};
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
-use zulu_plant::Plant;
+use zulu_plant::{Plant, PlantConfig};
 use zulu_plant_app::{run_plant_tapped, PlantModel, PlantStats};
+use zulu_runtime::config::{Mode, ProcessConfig, Transport};
+use zulu_runtime::{
+    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
+};
 use zulu_vehicle::VehicleData;
 
 /// The 6-DOF library as the process's plant model.
@@ -37,32 +37,33 @@ impl PlantModel for SixDof {
 }
 
 fn run(args: &ProcArgs) -> Result<(), String> {
-    let cfg = ZuluConfig::load(&args.config, &[]).map_err(|e| e.to_string())?;
-    let lc = LoopConfig::new(&cfg, Role::Plant, args.epoch_ns);
+    let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)
+        .map_err(|e| e.to_string())?;
+    let lc = LoopConfig::new(&cfg.tables, Role::Plant, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
-    if cfg.run.mode == Mode::Lockstep {
+    if cfg.tables.run.mode == Mode::Lockstep {
         if let Err(w) = set_lockstep_nice(lc.lockstep_nice) {
-            zulu::proc::say(&format!("plant: warning: {w}"));
+            zulu_runtime::say(&format!("plant: warning: {w}"));
         }
     }
     let vehicle = VehicleData::load_default().map_err(|e| format!("vehicle data: {e}"))?;
-    let plant = Plant::new(vehicle, cfg.plant.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
+    let plant = Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
     let mut model = SixDof(plant);
-    let stats = match cfg.run.transport {
+    let stats = match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
             let prefix = RunPrefix::new(&args.prefix)?;
             let mut node = Iox2Node::open(&prefix, "plant").map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg, Role::Plant, None)?;
+            let side = Ros2Side::new(&cfg.tables, Role::Plant, None)?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
         Transport::Ros2 => {
-            let mut node =
-                Ros2Node::open(ros2_node_config(&cfg, Role::Plant)).map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg, Role::Plant, Some(&node))?;
+            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Plant))
+                .map_err(|e| e.to_string())?;
+            let side = Ros2Side::new(&cfg.tables, Role::Plant, Some(&node))?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
     };
-    zulu::proc::say(&format!(
+    zulu_runtime::say(&format!(
         "plant: {} at t = {:.2} s ({} frames)",
         stats.end_reason, stats.end_time_s, stats.frames
     ));
@@ -89,7 +90,7 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            zulu::proc::say(&format!("plant: error: {e}"));
+            zulu_runtime::say(&format!("plant: error: {e}"));
             ExitCode::FAILURE
         }
     }

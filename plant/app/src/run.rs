@@ -2,55 +2,21 @@
 
 use std::path::Path;
 
-use serde::Serialize;
-use zulu::config::Mode;
-use zulu::proc::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
-    MonitorTap, PeerEvent, PeerStats, PeerWatch, RtStatus, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
-};
-use zulu::record::RecordSink;
-use zulu::record_types::PlantTiming;
 use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeId, NodeState, PlantTruth, SensorFrame};
+use zulu_runtime::config::Mode;
+use zulu_runtime::record::RecordSink;
+use zulu_runtime::record_types::{record_path, stem, PlantTiming};
+pub use zulu_runtime::stats::PlantStats;
+use zulu_runtime::stats::{write_stats, PLANT_STATS_FILE};
+use zulu_runtime::{
+    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
+    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
+    MonitorTap, PeerEvent, PeerStats, PeerWatch, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
+};
 
-use crate::command_check::{check_command, RejectCounts, Rejection};
+use crate::command_check::{check_command, Rejection};
 use crate::PlantModel;
-
-/// What the plant did, written to `plant_stats.json` for the launcher.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct PlantStats {
-    pub frames: u64,
-    pub commands_accepted: u64,
-    pub rejected: RejectCounts,
-    pub rejected_total: u64,
-    /// Frames integrated with the held last command (FSW silent or late).
-    pub held_frames: u64,
-    /// Real time: commands that were not back before the next frame.
-    pub deadline_misses: u64,
-    /// Real time: commands that arrived after their frame (also counted as misses).
-    pub late_commands: u64,
-    pub peer_timeouts: u64,
-    pub peer_recoveries: u64,
-    /// Lockstep: answers equal to the command last taken (the FSW answers a frame the
-    /// watchdog offered again with the command it already sent): passed over.
-    pub answers_repeated: u64,
-    /// Lockstep at `run.lockstep_speedup_max`: the wall-clock period of a paced frame (ns;
-    /// 0: unpaced), and the times the flight fell so far behind its pace that the schedule
-    /// restarted instead of catching up in a burst.
-    pub pace_period_ns: u64,
-    pub pace_reanchors: u64,
-    pub insertion_time_s: Option<f64>,
-    pub end_time_s: f64,
-    pub end_reason: String,
-    pub truth_records_dropped: u64,
-    /// Sensor frames / heartbeats the recorders could not take (real time only; lockstep waits).
-    pub sensor_records_dropped: u64,
-    pub health_records_dropped: u64,
-    /// Truth samples the ROS 2 monitor could not take (its queue was full).
-    pub monitor_dropped: u64,
-    pub rt: RtStatus,
-}
 
 fn bus(e: BusError) -> String {
     e.to_string()
@@ -97,7 +63,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             &mut stats.rt,
         );
     } else {
-        stats.rt.sched_policy = "SCHED_OTHER";
+        stats.rt.sched_policy = "SCHED_OTHER".into();
     }
     stats.rt.nice = current_nice();
     for w in &stats.rt.warnings {
@@ -127,17 +93,18 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     }
     let lossless = lc.mode == Mode::Lockstep;
     let mut truth_rec =
-        RecordSink::<PlantTruth>::spawn(&out.join("plant_truth.rec"), 4096, lossless)
+        RecordSink::<PlantTruth>::spawn(&record_path(out, stem::PLANT_TRUTH), 4096, lossless)
             .map_err(|e| format!("plant: cannot record into {}: {e}", out.display()))?;
     // Every other message the plant sends, for flight.mcap (one record file per topic).
     let mut sensor_rec =
-        RecordSink::<SensorFrame>::spawn(&out.join("plant_sensors.rec"), 4096, lossless)
+        RecordSink::<SensorFrame>::spawn(&record_path(out, stem::PLANT_SENSORS), 4096, lossless)
             .map_err(|e| format!("plant: cannot record sensors: {e}"))?;
-    let mut health_rec = RecordSink::<Health>::spawn(&out.join("plant_health.rec"), 256, lossless)
-        .map_err(|e| format!("plant: cannot record health: {e}"))?;
+    let mut health_rec =
+        RecordSink::<Health>::spawn(&record_path(out, stem::PLANT_HEALTH), 256, lossless)
+            .map_err(|e| format!("plant: cannot record health: {e}"))?;
     let mut timing_rec = match lc.mode {
         Mode::Realtime => Some(
-            RecordSink::<PlantTiming>::spawn(&out.join("plant_timing.rec"), 4096, false)
+            RecordSink::<PlantTiming>::spawn(&record_path(out, stem::PLANT_TIMING), 4096, false)
                 .map_err(|e| format!("plant: cannot record timing: {e}"))?,
         ),
         Mode::Lockstep => None,
@@ -215,7 +182,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                     {
                         stats.late_commands += 1
                     }
-                    Err(r) => stats.rejected.count(r),
+                    Err(r) => r.count_in(&mut stats.rejected),
                 }
             }
         };
@@ -401,8 +368,6 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         t.finish()
             .map_err(|e| format!("plant: timing record: {e}"))?;
     }
-    let json = serde_json::to_string_pretty(&stats).unwrap_or_default();
-    std::fs::write(out.join("plant_stats.json"), json)
-        .map_err(|e| format!("plant: cannot write plant_stats.json: {e}"))?;
+    write_stats(out, PLANT_STATS_FILE, &stats).map_err(|e| format!("plant: {e}"))?;
     Ok(stats)
 }

@@ -12,18 +12,29 @@ use std::process::{Command, Output};
 
 /// The launcher, or why it cannot fly (its processes are not built next to it).
 pub fn zulu_checked() -> Result<PathBuf, String> {
-    let zulu = PathBuf::from(env!("CARGO_BIN_EXE_zulu"));
-    for sibling in ["plant", "fsw"] {
+    let zulu = workspace_binary("zulu");
+    for sibling in ["zulu", "plant", "fsw"] {
         let p = zulu.with_file_name(sibling);
         if !p.is_file() {
             return Err(format!(
                 "{} is not built. Build the workspace's binaries first (cargo test --workspace \
-                 does, or: cargo build --release -p zulu_plant_app -p zulu_fsw_app)",
+                 does, or: cargo build --release -p zulu_harness -p zulu_plant_app -p zulu_fsw_app)",
                 p.display()
             ));
         }
     }
     Ok(zulu)
+}
+
+/// A binary of the workspace, in the profile directory the test itself was built into
+/// (`target/<profile>/deps/<test>` runs; `target/<profile>/<name>` is the binary).
+pub fn workspace_binary(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("the test's own path");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("a test runs from target/<profile>/deps");
+    profile_dir.join(name)
 }
 
 /// The launcher; panics with the build hint when its processes are missing.

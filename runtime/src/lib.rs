@@ -1,5 +1,17 @@
-//! What the `plant` and `fsw` processes share: their command line, clock, signals, scheduler
-//! set-up, peer watchdog and ROS 2 side (monitoring publishers, inbound subscriptions).
+//! The Zulu process runtime: what the `plant` and `fsw` processes share around their pure
+//! libraries (the layer F Prime calls Os/Svc): their command line and config tables, clock,
+//! signals, scheduler set-up and wait strategies, peer watchdog, health, pacing, decimation,
+//! event log, record sinks, the ROS 2 side (monitoring publishers, inbound subscriptions), and
+//! the typed contract between the launcher and the processes (record rows, stats).
+//!
+//! It depends on the messages and the bus only: no flight software, no plant, no plotting.
+
+pub mod config;
+pub mod record;
+pub mod record_file;
+pub mod record_row;
+pub mod record_types;
+pub mod stats;
 
 mod clock;
 mod decimate;

@@ -7,7 +7,7 @@ use serde_json::json;
 
 use super::percentiles::{percentiles, Percentiles};
 use crate::config::TimingConfig;
-use crate::record::Table;
+use crate::table::Table;
 
 /// The measured distributions and counts of one real-time run.
 #[derive(Debug, Clone)]

@@ -4,13 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use zulu::config::Mode;
-use zulu::proc::LoopConfig;
-use zulu::record::Table;
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_fsw_app::{run_fsw, FlightComputer};
+use zulu_harness::config::Mode;
+use zulu_harness::table::Table;
 use zulu_msgs::{ActuatorCommand, FswTelemetry, PlantTruth, SensorFrame, Time};
 use zulu_plant_app::{run_plant, PlantModel};
+use zulu_runtime::LoopConfig;
 
 /// A point mass that climbs with the commanded pitch gimbal (a deterministic stand-in).
 struct ToyPlant {
@@ -91,24 +91,26 @@ fn loop_config(frames: u64) -> LoopConfig {
 
 /// As [`loop_config`], with `--set` overrides.
 fn loop_config_with(frames: u64, sets: &[String]) -> LoopConfig {
-    let cfg: zulu::config::LaunchConfig<TestFsw, TestPlant> = zulu::config::LaunchConfig::parse(
+    let cfg: zulu_harness::config::LaunchConfig<TestFsw, TestPlant> = zulu_harness::config::LaunchConfig::parse(
         &format!("[run]\nduration_s = {}\nlockstep_frame_timeout_ms = 50\n[cores]\nfsw_core = -1\nplant_core = -1\n", frames as f64 * 0.01),
         Path::new("bus_loops.toml"),
         sets,
     )
     .expect("test config");
-    LoopConfig::new(&cfg, zulu::proc::Role::Plant, 0)
+    LoopConfig::new(&cfg.process_tables(), zulu_runtime::Role::Plant, 0)
 }
 
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TestFsw {}
-impl zulu::config::Section for TestFsw {
-    fn check(&self) -> Result<(), String> {
+impl zulu_harness::config::Section for TestFsw {
+    const TABLE: &'static str = "fsw";
+    type Error = std::convert::Infallible;
+    fn check(&self) -> Result<(), Self::Error> {
         Ok(())
     }
 }
-impl zulu::config::FswSection for TestFsw {
+impl zulu_harness::config::FswSection for TestFsw {
     fn rate_hz(&self) -> f64 {
         100.0
     }
@@ -116,8 +118,10 @@ impl zulu::config::FswSection for TestFsw {
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TestPlant {}
-impl zulu::config::Section for TestPlant {
-    fn check(&self) -> Result<(), String> {
+impl zulu_harness::config::Section for TestPlant {
+    const TABLE: &'static str = "plant";
+    type Error = std::convert::Infallible;
+    fn check(&self) -> Result<(), Self::Error> {
         Ok(())
     }
 }
@@ -221,7 +225,7 @@ fn fly_computer<F: FlightComputer>(
     drop(node);
     prefix.remove_files();
     // The processes record binary messages; `zulu fly` makes the CSVs, as here.
-    zulu::record_csv::convert_run_records(&out).unwrap();
+    zulu_harness::record_csv::convert_run_records(&out).unwrap();
     (out, ps, fs)
 }
 
@@ -419,7 +423,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     );
     drop(node);
     prefix.remove_files();
-    zulu::record_csv::convert_run_records(&out).unwrap();
+    zulu_harness::record_csv::convert_run_records(&out).unwrap();
     let rec = Table::read(&out.join("fsw_record.csv")).unwrap();
     let last = rec.rows.last().unwrap();
     let get = |c: &str| last[rec.col(c).unwrap()] as u64;

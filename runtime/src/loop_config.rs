@@ -1,8 +1,6 @@
 //! The part of a launch config a process loop needs, in the units the loop works in.
 
-use crate::config::{
-    CoresConfig, FswSection, LaunchConfig, Mode, Ros2Config, RunConfig, Section, Transport,
-};
+use crate::config::{CoresConfig, Mode, ProcessTables, Ros2Config, RunConfig, Transport};
 
 /// Which process a loop config is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,11 +63,7 @@ pub struct LoopConfig {
 }
 
 impl LoopConfig {
-    pub fn new<F: FswSection, P: Section>(
-        cfg: &LaunchConfig<F, P>,
-        role: Role,
-        epoch_ns: u64,
-    ) -> Self {
+    pub fn new(cfg: &ProcessTables, role: Role, epoch_ns: u64) -> Self {
         let frame_dt_s = cfg.frame_dt_s();
         let frame_ns = (frame_dt_s * 1e9).round() as u64;
         let watchdog_frame_ns = match cfg.run.mode {
@@ -118,7 +112,7 @@ impl LoopConfig {
             progress_period_s: cfg.run.progress_period_s,
             inject_stall_at_s: cfg.timing.inject_stall_at_s,
             inject_stall_ns: (cfg.timing.inject_stall_ms * 1e6) as u64,
-            bus_monitoring: cfg.run.transport != crate::config::Transport::Ros2,
+            bus_monitoring: cfg.run.transport != Transport::Ros2,
         }
     }
 }

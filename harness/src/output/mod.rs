@@ -82,7 +82,7 @@ pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
 pub fn finish_run_outputs(
     dir: &Path,
     mcap: McapJob,
-    fsw: Option<&crate::record::Table>,
+    fsw: Option<&crate::table::Table>,
 ) -> Result<OutputReport, String> {
     let _ = std::fs::remove_file(dir.join("envelope.md"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));

@@ -8,8 +8,8 @@ use serde_json::json;
 use zulu_msgs::FlightPhase;
 
 use super::orbit::{elements, OrbitElements};
-use crate::record::Table;
 use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
+use crate::table::Table;
 
 /// The columns of `flight.csv`, in order, named exactly as issue 5 lists them.
 pub const FLIGHT_COLUMNS: [&str; 44] = [

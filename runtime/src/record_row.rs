@@ -22,8 +22,8 @@ impl ser::Error for RowError {
     }
 }
 
-/// Appends `msg`'s leaves to `out`, comma-separated, in serde field order (the order of
-/// [`crate::record::columns`]'s names).
+/// Appends `msg`'s leaves to `out`, comma-separated, in serde field order (the column
+/// names' order).
 pub fn write_row<T: Serialize>(msg: &T, out: &mut String) -> Result<(), RowError> {
     let mut w = RowWriter {
         out,
@@ -341,6 +341,54 @@ impl ser::SerializeStruct for &mut RowWriter<'_> {
 mod tests {
     use super::*;
 
+    /// Flattens a serde value into (column, text) pairs.
+    fn flatten(
+        prefix: &str,
+        v: &serde_json::Value,
+        names: &mut Vec<String>,
+        vals: &mut Vec<String>,
+    ) {
+        let join = |k: &str| {
+            if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            }
+        };
+        match v {
+            serde_json::Value::Object(o) => o
+                .iter()
+                .for_each(|(k, x)| flatten(&join(k), x, names, vals)),
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, x)| flatten(&join(&i.to_string()), x, names, vals)),
+            serde_json::Value::Bool(b) => {
+                names.push(prefix.to_string());
+                vals.push(if *b { "1".into() } else { "0".into() });
+            }
+            serde_json::Value::Number(n) => {
+                names.push(prefix.to_string());
+                vals.push(match n.as_f64() {
+                    Some(f) if n.is_f64() => format!("{f:?}"),
+                    _ => n.to_string(),
+                });
+            }
+            other => {
+                names.push(prefix.to_string());
+                vals.push(other.to_string());
+            }
+        }
+    }
+
+    /// Column names and texts of one message.
+    fn columns<T: Serialize>(msg: &T) -> (Vec<String>, Vec<String>) {
+        let (mut names, mut vals) = (Vec::new(), Vec::new());
+        let v = serde_json::to_value(msg).unwrap_or(serde_json::Value::Null);
+        flatten("", &v, &mut names, &mut vals);
+        (names, vals)
+    }
+
     /// The fast row and the names of `columns` line up cell for cell, value for value.
     #[test]
     fn rows_match_the_reference_flattening() {
@@ -358,7 +406,7 @@ mod tests {
         let mut row = String::new();
         write_row(&t, &mut row).unwrap();
         let names = row_names(&t).unwrap();
-        let (ref_names, ref_vals) = crate::record::columns(&t);
+        let (ref_names, ref_vals) = columns(&t);
         let cells: Vec<&str> = row.split(',').collect();
         assert_eq!(cells.len(), names.len());
         let mut sorted = names.clone();

@@ -9,12 +9,12 @@ use std::path::{Path, PathBuf};
 
 use zulu_msgs::{GroundCommandCode, GroundVerdictCode, Health, PlantTruth, SensorFrame};
 
-use crate::record::Table;
-use crate::record_file::{RecordFile, RecordRow};
-use crate::record_types::{FswRecord, FswTiming, GroundCommandRecord, PlantTiming};
+use crate::table::Table;
+use zulu_runtime::record_file::{RecordFile, RecordRow};
+use zulu_runtime::record_types::{FswRecord, FswTiming, GroundCommandRecord, PlantTiming};
 
-/// The extension of a binary record file.
-pub const RECORD_EXT: &str = "rec";
+use zulu_runtime::record_types::stem;
+pub use zulu_runtime::record_types::RECORD_EXT;
 
 /// One kind of record file of a run: `<stem>.rec` in flight, `<stem>.csv` on the ground.
 #[derive(Clone, Copy)]
@@ -35,15 +35,15 @@ impl RecordKind {
 }
 
 /// The plant's truth record (the merge reads it: [`RunTables::truth`]).
-pub const PLANT_TRUTH_STEM: &str = "plant_truth";
+pub const PLANT_TRUTH_STEM: &str = stem::PLANT_TRUTH;
 
 /// The FSW's record, telemetry and command per cycle (the merge and the envelope read it:
 /// [`RunTables::fsw`]).
-pub const FSW_RECORD_STEM: &str = "fsw_record";
+pub const FSW_RECORD_STEM: &str = stem::FSW_RECORD;
 
 /// The FSW's ground-command record: written only with `[ros2] ground_commands = true` (the
 /// FSW then has an inbox); without, there is no such file, no CSV and no mcap channel.
-pub const GROUND_COMMANDS_STEM: &str = "fsw_ground_commands";
+pub const GROUND_COMMANDS_STEM: &str = stem::GROUND_COMMANDS;
 
 /// Every record file a process writes (the timing ones only in real time, the ground
 /// commands only when the FSW takes them).
@@ -53,11 +53,11 @@ pub const RECORDS: [RecordKind; 8] = [
         convert: record_to_csv_and_table::<PlantTruth>,
     },
     RecordKind {
-        stem: "plant_sensors",
+        stem: stem::PLANT_SENSORS,
         convert: record_to_csv::<SensorFrame>,
     },
     RecordKind {
-        stem: "plant_health",
+        stem: stem::PLANT_HEALTH,
         convert: record_to_csv::<Health>,
     },
     RecordKind {
@@ -65,15 +65,15 @@ pub const RECORDS: [RecordKind; 8] = [
         convert: record_to_csv_and_table::<FswRecord>,
     },
     RecordKind {
-        stem: "fsw_health",
+        stem: stem::FSW_HEALTH,
         convert: record_to_csv::<Health>,
     },
     RecordKind {
-        stem: "fsw_timing",
+        stem: stem::FSW_TIMING,
         convert: record_to_csv::<FswTiming>,
     },
     RecordKind {
-        stem: "plant_timing",
+        stem: stem::PLANT_TIMING,
         convert: record_to_csv::<PlantTiming>,
     },
     RecordKind {
@@ -150,7 +150,7 @@ fn rows_to_csv<T: RecordRow>(
     let write_err = |e: std::io::Error| format!("{}: {e}", csv.display());
     let mut out = BufWriter::with_capacity(1 << 20, std::fs::File::create(csv).map_err(write_err)?);
     let names = match rows.first() {
-        Some(first) => crate::record_row::row_names(first).map_err(|e| e.to_string())?,
+        Some(first) => zulu_runtime::record_row::row_names(first).map_err(|e| e.to_string())?,
         None => Vec::new(),
     };
     if !rows.is_empty() {
@@ -161,11 +161,11 @@ fn rows_to_csv<T: RecordRow>(
     let mut table_rows = Vec::with_capacity(if keep_table { rows.len() } else { 0 });
     for r in &rows {
         line.clear();
-        crate::record_row::write_row(r, &mut line)
+        zulu_runtime::record_row::write_row(r, &mut line)
             .map_err(|e| format!("{}: {e}", bin.display()))?;
         if keep_table {
             let mut values = Vec::with_capacity(names.len());
-            crate::record_row::row_values(r, &mut values)
+            zulu_runtime::record_row::row_values(r, &mut values)
                 .map_err(|e| format!("{}: {e}", bin.display()))?;
             table_rows.push(values);
         }
@@ -270,8 +270,8 @@ pub fn remove_run_records(dir: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::RecordSink;
     use zulu_msgs::{ActuatorCommand, FswTelemetry, Time};
+    use zulu_runtime::record::RecordSink;
 
     fn tmp(name: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("zulu_record_csv_{name}_{}", std::process::id()));
@@ -293,10 +293,13 @@ mod tests {
     fn old_csv<T: serde::Serialize>(rows: &[T]) -> String {
         let mut text = String::new();
         if let Some(first) = rows.first() {
-            text = crate::record_row::row_names(first).unwrap().join(",") + "\n";
+            text = zulu_runtime::record_row::row_names(first)
+                .unwrap()
+                .join(",")
+                + "\n";
         }
         for r in rows {
-            crate::record_row::write_row(r, &mut text).unwrap();
+            zulu_runtime::record_row::write_row(r, &mut text).unwrap();
             text.push('\n');
         }
         text

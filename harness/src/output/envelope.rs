@@ -8,8 +8,8 @@
 use std::path::Path;
 
 use super::flight_table::FlightTable;
-use crate::record::Table;
 use crate::record_csv::FSW_RECORD_STEM;
+use crate::table::Table;
 
 /// One checked quantity of the envelope.
 #[derive(Debug, Clone, serde::Serialize)]

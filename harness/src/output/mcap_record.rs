@@ -27,8 +27,8 @@ use zulu_msgs::{
 };
 
 use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
-use crate::record_file::{decode_message, RecordFile};
-use crate::record_types::GroundCommandRecord;
+use zulu_runtime::record_file::{decode_message, RecordFile};
+use zulu_runtime::record_types::GroundCommandRecord;
 
 /// The ros2msg dependency block every Zulu message needs (each has a `stamp`).
 pub const TIME_DEPENDENCY: &str = "\n================================================================================\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec";
@@ -52,13 +52,13 @@ pub fn ros2msg_schema<T: BusMessage>() -> String {
     format!("{}{TIME_DEPENDENCY}", msg_definition::<T>().trim_end())
 }
 
-pub use crate::record_file::CDR_LE_HEADER;
+pub use zulu_runtime::record_file::CDR_LE_HEADER;
 
 /// `msg` as a ROS 2 serialized message: CDR_LE header, then little-endian CDR (the bytes a
 /// record file holds per message).
 pub fn cdr_bytes<T: Serialize>(msg: &T) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
-    crate::record_file::append_cdr(&mut out, msg)?;
+    zulu_runtime::record_file::append_cdr(&mut out, msg)?;
     Ok(out)
 }
 
@@ -322,14 +322,14 @@ mod tests {
     }
 
     /// Writes `n` rows of `msg` (seq 0..n) into `dir/<stem>.rec` as a process records them.
-    fn record<T: crate::record_file::RecordRow>(
+    fn record<T: zulu_runtime::record_file::RecordRow>(
         dir: &Path,
         stem: &str,
         n: u64,
         msg: impl Fn(u64) -> T,
     ) {
         let path = dir.join(format!("{stem}.rec"));
-        let mut sink = crate::record::RecordSink::<T>::spawn(&path, 16, true).unwrap();
+        let mut sink = zulu_runtime::record::RecordSink::<T>::spawn(&path, 16, true).unwrap();
         for k in 0..n {
             assert!(sink.push(msg(k)));
         }
@@ -387,7 +387,7 @@ mod tests {
             quat_body_to_eci: [1.0, 1e-300, f64::NAN, -0.0],
             ..Default::default()
         };
-        let fsw = |k: u64| crate::record_types::FswRecord {
+        let fsw = |k: u64| zulu_runtime::record_types::FswRecord {
             telemetry: FswTelemetry {
                 seq: k,
                 stamp: stamp(k),
@@ -470,17 +470,19 @@ mod tests {
             stamp: stamp(k),
             ..Default::default()
         });
-        record(dir, "fsw_record", n, |k| crate::record_types::FswRecord {
-            telemetry: FswTelemetry {
-                seq: k,
-                stamp: stamp(k),
-                ..Default::default()
-            },
-            command: ActuatorCommand {
-                seq: k,
-                stamp: stamp(k),
-                ..Default::default()
-            },
+        record(dir, "fsw_record", n, |k| {
+            zulu_runtime::record_types::FswRecord {
+                telemetry: FswTelemetry {
+                    seq: k,
+                    stamp: stamp(k),
+                    ..Default::default()
+                },
+                command: ActuatorCommand {
+                    seq: k,
+                    stamp: stamp(k),
+                    ..Default::default()
+                },
+            }
         });
         for stem in ["fsw_health", "plant_health"] {
             record(dir, stem, heartbeats, |k| Health {

@@ -19,7 +19,7 @@ use zulu_msgs::{FswTelemetry, Health, PlantTruth};
 
 use super::monitor_tap::{MonitorTap, Outbound};
 use super::{say, Role};
-use crate::config::{self, RunConfig, Transport, ZuluConfig};
+use crate::config::{self, ProcessTables, RunConfig, Transport};
 
 /// The side thread sleeps this long when it found nothing to do (no sample queued, nothing
 /// arrived): it bounds an inbound command's extra latency and the queue's fill time.
@@ -36,7 +36,7 @@ const SIDE_LINGER: Duration = Duration::from_millis(250);
 const OUTBOUND_BATCH: usize = 256;
 
 /// The ROS 2 node configuration of a process: node name from the role, domain from `[ros2]`.
-pub fn ros2_node_config(cfg: &ZuluConfig, role: Role) -> Ros2Config {
+pub fn ros2_node_config(cfg: &ProcessTables, role: Role) -> Ros2Config {
     let rc = Ros2Config::new(role.node_name());
     if cfg.ros2.domain_id >= 0 {
         rc.with_domain_id(cfg.ros2.domain_id as u16)
@@ -328,7 +328,11 @@ impl Ros2Side {
     /// inert. Without monitoring (ground commands only) `tap()` gives `None`: nothing is
     /// published. Creates every monitoring publisher (before the flight, so subscribers can
     /// match them first).
-    pub fn new(cfg: &ZuluConfig, role: Role, bus_node: Option<&Ros2Node>) -> Result<Self, String> {
+    pub fn new(
+        cfg: &ProcessTables,
+        role: Role,
+        bus_node: Option<&Ros2Node>,
+    ) -> Result<Self, String> {
         let who = role.node_name();
         let monitoring = bus_node.is_some() || cfg.ros2.monitor;
         let ground = role == Role::Fsw && cfg.ros2.ground_commands;

@@ -102,7 +102,7 @@ impl RunConfig {
             60_000.0,
             "ms",
         )?;
-        // run.lockstep_speedup_max: checked by LaunchConfig::check, against the frame length.
+        // run.lockstep_speedup_max: checked by ProcessTables::check, against the frame length.
         in_range(
             "run.health_period_frames",
             self.health_period_frames as f64,
@@ -203,7 +203,7 @@ impl TimingConfig {
             "",
         )?;
         // The upper bound of `fsw_lead_us` also depends on the frame: see
-        // `LaunchConfig::check` (at most half a frame).
+        // `ProcessTables::check` (at most half a frame).
         in_range("timing.fsw_lead_us", self.fsw_lead_us, 0.0, 5000.0, "us")?;
         in_range("timing.poll_spin_us", self.poll_spin_us, 0.0, 10000.0, "us")?;
         in_range(

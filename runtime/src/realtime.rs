@@ -1,10 +1,11 @@
 //! Core pinning, SCHED_FIFO and mlockall for the processes.
 
 /// What the scheduler set-up achieved (reported in timing.json and on stderr).
-#[derive(Debug, Clone, Default, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RtStatus {
     pub core: Option<usize>,
-    pub sched_policy: &'static str,
+    pub sched_policy: String,
     pub mlockall: bool,
     /// The loop thread's nice value (lockstep: `[cores] lockstep_nice` when permitted).
     pub nice: i32,
@@ -30,7 +31,7 @@ pub fn pin_current_thread(core: i32, status: &mut RtStatus) {
 /// as far as permitted; what failed is a warning, not an error (a developer machine may not
 /// allow it), and is said.
 pub fn make_realtime(priority: i32, sched_fifo: bool, lock_memory: bool, status: &mut RtStatus) {
-    status.sched_policy = "SCHED_OTHER";
+    status.sched_policy = "SCHED_OTHER".into();
     if sched_fifo {
         let param = libc::sched_param {
             sched_priority: priority,
@@ -38,7 +39,7 @@ pub fn make_realtime(priority: i32, sched_fifo: bool, lock_memory: bool, status:
         // SAFETY: plain syscall on the calling thread with a valid sched_param.
         let rc = unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) };
         if rc == 0 {
-            status.sched_policy = "SCHED_FIFO";
+            status.sched_policy = "SCHED_FIFO".into();
         } else {
             status.warnings.push(format!(
                 "SCHED_FIFO {priority} not permitted ({}); running SCHED_OTHER, timing will be worse",

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use zulu::launcher::{fly, FlyError};
+use zulu_harness::launcher::{fly, FlyError};
 
 #[derive(Parser)]
 #[command(

@@ -3,8 +3,10 @@
 use super::{FswSection, LaunchConfig, Section};
 
 impl Section for zulu_fsw::FswConfig {
-    fn check(&self) -> Result<(), String> {
-        self.validate().map_err(|e| e.to_string())
+    const TABLE: &'static str = "fsw";
+    type Error = zulu_fsw::FswError;
+    fn check(&self) -> Result<(), Self::Error> {
+        self.validate()
     }
 }
 
@@ -15,8 +17,10 @@ impl FswSection for zulu_fsw::FswConfig {
 }
 
 impl Section for zulu_plant::PlantConfig {
-    fn check(&self) -> Result<(), String> {
-        self.validate().map_err(|e| e.to_string())
+    const TABLE: &'static str = "plant";
+    type Error = zulu_plant::ConfigError;
+    fn check(&self) -> Result<(), Self::Error> {
+        self.validate()
     }
 }
 

@@ -1,7 +1,8 @@
 //! What the processes record, row type by row type: the bus messages they send, the FSW's
-//! cycle row (telemetry + command), and the real-time timing rows. Here, in the `zulu` crate,
-//! because the launcher decodes every record file after the flight (`record_csv.rs`); the
-//! serde field names are the CSV columns (`fsw_timing.csv`: `seq,release_jitter_ns,...`).
+//! cycle row (telemetry + command), and the real-time timing rows, and the names of their
+//! files. One definition for both sides: the processes write them, the launcher decodes every
+//! record file after the flight (the harness's `record_csv.rs`); the serde field names are the
+//! CSV columns (`fsw_timing.csv`: `seq,release_jitter_ns,...`).
 //! Parts that are ROS 2 messages are recorded as their serialized messages, so `flight.mcap`
 //! takes the bytes as they are.
 
@@ -12,6 +13,34 @@ use zulu_msgs::{
 };
 
 use crate::record_file::{append_message, decode_message, RecordRow};
+
+/// The extension of a binary record file.
+pub const RECORD_EXT: &str = "rec";
+
+/// The record files of a run, by stem: `<stem>.rec` in flight, `<stem>.csv` on the ground.
+pub mod stem {
+    /// The plant's truth, one row per frame.
+    pub const PLANT_TRUTH: &str = "plant_truth";
+    /// The plant's sensor frames as sent.
+    pub const PLANT_SENSORS: &str = "plant_sensors";
+    /// The plant's heartbeats.
+    pub const PLANT_HEALTH: &str = "plant_health";
+    /// The plant's real-time timing rows.
+    pub const PLANT_TIMING: &str = "plant_timing";
+    /// The FSW's record, telemetry and command per cycle.
+    pub const FSW_RECORD: &str = "fsw_record";
+    /// The FSW's heartbeats.
+    pub const FSW_HEALTH: &str = "fsw_health";
+    /// The FSW's real-time timing rows.
+    pub const FSW_TIMING: &str = "fsw_timing";
+    /// The FSW's ground-command record: written only with `[ros2] ground_commands = true`.
+    pub const GROUND_COMMANDS: &str = "fsw_ground_commands";
+}
+
+/// `dir/<stem>.rec`.
+pub fn record_path(dir: &std::path::Path, stem: &str) -> std::path::PathBuf {
+    dir.join(format!("{stem}.{RECORD_EXT}"))
+}
 
 /// One row of `fsw_record.csv`: what the FSW sent in one cycle. Recorded as two messages,
 /// the telemetry then the command, each as on the bus.

@@ -8,7 +8,13 @@ use std::time::{Duration, Instant};
 use crate::config::{FswSection, LaunchConfig, Mode, Section};
 use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
 use crate::flight::timing::{timing_samples, TimingReport};
-use crate::proc::{install_stop_handler, monotonic_ns, stop_requested};
+use zulu_runtime::stats::{read_stats, FswStats, PlantStats, FSW_STATS_FILE, PLANT_STATS_FILE};
+use zulu_runtime::{install_stop_handler, monotonic_ns, stop_requested};
+
+/// The FSW's own resolved config in the run directory (`fsw --config`).
+pub const FSW_CONFIG_FILE: &str = "fsw_config.toml";
+/// The plant's own resolved config in the run directory (`plant --config`).
+pub const PLANT_CONFIG_FILE: &str = "plant_config.toml";
 use zulu_bus::iox2::RunPrefix;
 
 /// How `zulu fly` ended, for the exit code.
@@ -117,8 +123,10 @@ pub fn fly<F: FswSection, P: Section>(
         "summary.json",
         "timing.json",
         "flight.mcap",
-        "plant_stats.json",
-        "fsw_stats.json",
+        PLANT_STATS_FILE,
+        FSW_STATS_FILE,
+        FSW_CONFIG_FILE,
+        PLANT_CONFIG_FILE,
     ] {
         let _ = std::fs::remove_file(out.join(stale));
     }
@@ -128,6 +136,16 @@ pub fn fly<F: FswSection, P: Section>(
     let resolved = out.join("config.toml");
     std::fs::write(&resolved, cfg.to_toml())
         .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", resolved.display())))?;
+    // Each process gets its own resolved file: the process tables and its library's table.
+    let write_process_config = |name: &str, text: Result<String, toml::ser::Error>| {
+        let path = out.join(name);
+        let text = text.map_err(|e| FlyError::Flight(format!("{name}: {e}")))?;
+        std::fs::write(&path, text)
+            .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", path.display())))?;
+        Ok::<PathBuf, FlyError>(path)
+    };
+    let fsw_config = write_process_config(FSW_CONFIG_FILE, cfg.fsw_process().to_toml())?;
+    let plant_config = write_process_config(PLANT_CONFIG_FILE, cfg.plant_process().to_toml())?;
     let (plant_bin, fsw_bin) = (
         sibling_binary("plant").map_err(FlyError::Flight)?,
         sibling_binary("fsw").map_err(FlyError::Flight)?,
@@ -143,11 +161,11 @@ pub fn fly<F: FswSection, P: Section>(
     install_stop_handler();
     // Real time: frame 0 after the processes' start-up, and after the ROS 2 monitoring wait.
     let epoch_ns =
-        monotonic_ns() + 500_000_000 + crate::proc::monitor_start_delay_ns(&cfg.run, &cfg.ros2);
-    let spawn = |bin: &Path| {
+        monotonic_ns() + 500_000_000 + zulu_runtime::monitor_start_delay_ns(&cfg.run, &cfg.ros2);
+    let spawn = |bin: &Path, config: &Path| {
         Command::new(bin)
             .arg("--config")
-            .arg(&resolved)
+            .arg(config)
             .arg("--out")
             .arg(&out)
             .arg("--prefix")
@@ -159,8 +177,8 @@ pub fn fly<F: FswSection, P: Section>(
             .map_err(|e| FlyError::Flight(format!("cannot start {}: {e}", bin.display())))
     };
     let t0 = Instant::now();
-    let mut fsw = spawn(&fsw_bin)?;
-    let mut plant = match spawn(&plant_bin) {
+    let mut fsw = spawn(&fsw_bin, &fsw_config)?;
+    let mut plant = match spawn(&plant_bin, &plant_config) {
         Ok(p) => p,
         Err(e) => {
             signal(&fsw, libc::SIGTERM);
@@ -253,13 +271,24 @@ pub fn fly<F: FswSection, P: Section>(
         problems.push("interrupted by Ctrl-C".into());
     }
 
-    let read_json = |name: &str| -> serde_json::Value {
-        std::fs::read_to_string(out.join(name))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .unwrap_or(serde_json::Value::Null)
-    };
-    let (plant_stats, fsw_stats) = (read_json("plant_stats.json"), read_json("fsw_stats.json"));
+    // Typed: a missing or malformed stats file fails the run, named (never a silent zero).
+    let plant_stats = read_stats::<PlantStats>(&out, PLANT_STATS_FILE)
+        .map_err(|e| problems.push(format!("plant: {e}")))
+        .ok();
+    let fsw_stats = read_stats::<FswStats>(&out, FSW_STATS_FILE)
+        .map_err(|e| problems.push(format!("fsw: {e}")))
+        .ok();
+    let stats_json = |s: Option<serde_json::Value>| s.unwrap_or(serde_json::Value::Null);
+    let plant_json = stats_json(
+        plant_stats
+            .as_ref()
+            .and_then(|s| serde_json::to_value(s).ok()),
+    );
+    let fsw_json = stats_json(
+        fsw_stats
+            .as_ref()
+            .and_then(|s| serde_json::to_value(s).ok()),
+    );
     // flight.mcap needs only the binary record files (their messages are the ROS 2 bytes):
     // written on its own thread from here on, beside the CSV conversion, the merge, the
     // summary and the plots.
@@ -296,7 +325,7 @@ pub fn fly<F: FswSection, P: Section>(
             let summary = serde_json::json!({
                 "completed": false,
                 "error": problems.join("; "),
-                "run": {"plant": plant_stats, "fsw": fsw_stats, "wall_time_s": wall_time_s},
+                "run": {"plant": plant_json, "fsw": fsw_json, "wall_time_s": wall_time_s},
                 "config": serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null),
                 "git_commit": git_commit(),
             });
@@ -311,8 +340,9 @@ pub fn fly<F: FswSection, P: Section>(
             )));
         }
     };
-    let safe_entries = fsw_stats["safe_mode_entries"].as_u64().unwrap_or(0);
     // A safe mode the ground commanded (and held) is an order carried out, not a fault.
+    // Without the FSW's stats the run has failed already (above); the cycles still count.
+    let safe_entries = fsw_stats.as_ref().map_or(0, |s| s.safe_mode_entries);
     let unordered_safe_cycles = facts.safe_mode_cycles - facts.ground_safe_mode_cycles;
     if safe_entries > 0 || unordered_safe_cycles > 0 {
         problems.push(format!(
@@ -325,9 +355,9 @@ pub fn fly<F: FswSection, P: Section>(
         "mode": cfg.run.mode,
         "wall_time_s": wall_time_s,
         "real_time_factor": facts.final_t_s / wall_time_s,
-        "plant_rejected_commands": plant_stats["rejected_total"].as_u64().unwrap_or(0),
-        "plant": plant_stats,
-        "fsw": fsw_stats.clone(),
+        "plant_rejected_commands": plant_stats.as_ref().map(|s| s.rejected_total),
+        "plant": plant_json,
+        "fsw": fsw_json,
         "prefix": prefix.as_str(),
     });
     if cfg.run.mode == Mode::Realtime {
@@ -335,14 +365,14 @@ pub fn fly<F: FswSection, P: Section>(
             Ok(samples) => {
                 let rep = TimingReport::from_samples(&samples);
                 let ctx = serde_json::json!({
-                    "sched_policy": fsw_stats["rt"]["sched_policy"],
+                    "sched_policy": fsw_stats.as_ref().map(|s| s.rt.sched_policy.as_str()),
                     "fsw_core": cfg.cores.fsw_core,
                     "plant_core": cfg.cores.plant_core,
                     "rate_hz": cfg.fsw.rate_hz(),
                     "transport": cfg.run.transport,
-                    "frames_skipped": fsw_stats["frames_skipped"],
-                    "missed_releases": fsw_stats["missed_releases"],
-                    "late_commands": extra["plant"]["late_commands"],
+                    "frames_skipped": fsw_stats.as_ref().map(|s| s.frames_skipped),
+                    "missed_releases": fsw_stats.as_ref().map(|s| s.missed_releases),
+                    "late_commands": plant_stats.as_ref().map(|s| s.late_commands),
                 });
                 let tj = rep.to_json(ctx);
                 let _ = std::fs::write(

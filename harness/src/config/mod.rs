@@ -1,0 +1,195 @@
+//! Launch configs: the TOML file `zulu fly` reads, `[run]`, `[fsw]`, `[plant]`, `[timing]`,
+//! `[ros2]`, `[cores]` (every key is documented in `launch_configs/README.md`).
+//!
+//! A config is refused, naming the file, the key and what is allowed, when it has an
+//! unknown key, a value of the wrong type or a value out of range. `--set KEY=VALUE`
+//! overrides take the same dotted keys (`run.duration_s`, `fsw.rate_hz`) and go through the
+//! same checks.
+
+mod zulu_tables;
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use std::fmt::Debug;
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+pub use zulu_runtime::config::{
+    in_range, pacing_notes, section, CheckError, ConfigError, CoresConfig, Mode, ProcessConfig,
+    ProcessTable, ProcessTables, Ros2Config, RunConfig, TimingConfig, Transport,
+    MAX_MONITOR_RATE_HZ, MIN_MONITOR_RATE_HZ,
+};
+pub use zulu_tables::ZuluConfig;
+
+/// A config table owned by a library (`[fsw]`, `[plant]`): serde with unknown keys refused,
+/// a default, its name in the file and its own range checks.
+pub trait Section: Serialize + DeserializeOwned + Default + Clone + Debug {
+    /// The table's name in a config file.
+    const TABLE: &'static str;
+    /// Why the library refuses a value.
+    type Error: std::error::Error + Send + Sync + 'static;
+    /// Range checks of the library; the error names the key and what is allowed.
+    fn check(&self) -> Result<(), Self::Error>;
+}
+
+/// The `[fsw]` table also sets the frame rate of the whole run.
+pub trait FswSection: Section {
+    /// FSW cycles (= bus frames) per second.
+    fn rate_hz(&self) -> f64;
+}
+
+/// One launch config, `F` and `P` being the FSW's and the plant's tables.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, bound = "F: Section, P: Section")]
+pub struct LaunchConfig<F, P> {
+    #[serde(default)]
+    pub run: RunConfig,
+    #[serde(default)]
+    pub fsw: F,
+    #[serde(default)]
+    pub plant: P,
+    #[serde(default)]
+    pub timing: TimingConfig,
+    #[serde(default)]
+    pub ros2: Ros2Config,
+    #[serde(default)]
+    pub cores: CoresConfig,
+}
+
+const TABLES: [&str; 6] = ["run", "fsw", "plant", "timing", "ros2", "cores"];
+
+impl<F: FswSection, P: Section> LaunchConfig<F, P> {
+    /// Reads `file`, applies the `--set KEY=VALUE` overrides in order, and checks everything.
+    pub fn load(file: &Path, sets: &[String]) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, file, sets)
+    }
+
+    /// As [`Self::load`], from text; `file` only names the source in messages.
+    pub fn parse(text: &str, file: &Path, sets: &[String]) -> Result<Self, ConfigError> {
+        let file_buf = file.to_path_buf();
+        let mut table = zulu_runtime::config::parse_toml(text, file)?;
+        let mut set_keys = BTreeSet::new();
+        for arg in sets {
+            set_keys.insert(apply_set(&mut table, arg)?);
+        }
+        zulu_runtime::config::refuse_unknown_tables(&table, file, &TABLES)?;
+        let get = |name: &str| table.get(name).cloned();
+        let cfg = Self {
+            run: section(&file_buf, "run", get("run"), &set_keys)?,
+            fsw: section(&file_buf, "fsw", get("fsw"), &set_keys)?,
+            plant: section(&file_buf, "plant", get("plant"), &set_keys)?,
+            timing: section(&file_buf, "timing", get("timing"), &set_keys)?,
+            ros2: section(&file_buf, "ros2", get("ros2"), &set_keys)?,
+            cores: section(&file_buf, "cores", get("cores"), &set_keys)?,
+        };
+        cfg.check().map_err(|e| match e {
+            Checked::Range(err) => ConfigError::Range {
+                file: file_buf.clone(),
+                err,
+            },
+            Checked::Library(table, source) => ConfigError::Library {
+                file: file_buf.clone(),
+                table,
+                source,
+            },
+        })?;
+        Ok(cfg)
+    }
+
+    fn check(&self) -> Result<(), Checked> {
+        self.fsw
+            .check()
+            .map_err(|e| Checked::Library("fsw", Box::new(e)))?;
+        self.process_tables().check().map_err(Checked::Range)?;
+        self.plant
+            .check()
+            .map_err(|e| Checked::Library("plant", Box::new(e)))?;
+        Ok(())
+    }
+
+    /// The tables every process reads, as the launch file resolves them.
+    pub fn process_tables(&self) -> ProcessTables {
+        ProcessTables {
+            process: ProcessTable {
+                frame_rate_hz: self.fsw.rate_hz(),
+            },
+            run: self.run.clone(),
+            timing: self.timing.clone(),
+            ros2: self.ros2.clone(),
+            cores: self.cores.clone(),
+        }
+    }
+
+    /// The resolved config file of the FSW process: the process tables and `[fsw]`.
+    pub fn fsw_process(&self) -> ProcessConfig<F> {
+        ProcessConfig {
+            tables: self.process_tables(),
+            table: F::TABLE,
+            own: self.fsw.clone(),
+        }
+    }
+
+    /// The resolved config file of the plant process: the process tables and `[plant]`.
+    pub fn plant_process(&self) -> ProcessConfig<P> {
+        ProcessConfig {
+            tables: self.process_tables(),
+            table: P::TABLE,
+            own: self.plant.clone(),
+        }
+    }
+
+    /// The config as TOML, every key resolved (what the run really flew with).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self)
+            .unwrap_or_else(|e| format!("# resolved config not serialisable: {e}\n"))
+    }
+
+    /// The length of one frame (s).
+    pub fn frame_dt_s(&self) -> f64 {
+        1.0 / self.fsw.rate_hz()
+    }
+}
+
+enum Checked {
+    Range(CheckError),
+    Library(&'static str, Box<dyn std::error::Error + Send + Sync>),
+}
+
+/// Applies `KEY=VALUE` (VALUE in TOML syntax; a bare word is a string); returns KEY.
+fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> {
+    let set_err = |reason: &str| ConfigError::Set {
+        arg: arg.to_string(),
+        reason: reason.to_string(),
+    };
+    let (key, raw) = arg
+        .split_once('=')
+        .ok_or_else(|| set_err("expected KEY=VALUE"))?;
+    let key = key.trim();
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.len() < 2 || parts.iter().any(|p| p.is_empty()) {
+        return Err(set_err("KEY must be TABLE.KEY, e.g. run.duration_s"));
+    }
+    let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.to_string())),
+        Err(_) => toml::Value::String(raw.trim().to_string()),
+    };
+    let mut cur = table;
+    for part in &parts[..parts.len() - 1] {
+        let entry = cur
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = entry
+            .as_table_mut()
+            .ok_or_else(|| set_err(&format!("`{part}` is not a table")))?;
+    }
+    cur.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(key.to_string())
+}

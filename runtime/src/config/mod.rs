@@ -1,0 +1,285 @@
+//! The config tables a process reads (`[process]`, `[run]`, `[timing]`, `[ros2]`, `[cores]`,
+//! and its own library's table, `[fsw]` or `[plant]`), and the checks every table shares.
+//!
+//! The launcher resolves the launch file (the harness's `LaunchConfig`) and hands each
+//! process a file of its own: the process tables and its library's table, nothing else. So
+//! the FSW never parses `[plant]` and the plant never parses `[fsw]`; the frame rate, which
+//! the `[fsw]` table sets for the whole run, reaches the plant as `process.frame_rate_hz`.
+//!
+//! A table is refused, naming the file, the key and what is allowed, when it has an unknown
+//! key, a value of the wrong type or a value out of range.
+
+mod check;
+mod sections;
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+pub use check::{in_range, CheckError};
+pub use sections::{
+    pacing_notes, CoresConfig, Mode, Ros2Config, RunConfig, TimingConfig, Transport,
+    LOCKSTEP_SPEEDUP_MAX, LOCKSTEP_SPEEDUP_MIN, MAX_MONITOR_RATE_HZ, MIN_MONITOR_RATE_HZ,
+};
+
+/// Why a config was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        file: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: not valid TOML: {reason}")]
+    Syntax { file: PathBuf, reason: String },
+    #[error("{file}: unknown table [{table}]; allowed tables: {allowed}")]
+    UnknownTable {
+        file: PathBuf,
+        table: String,
+        allowed: String,
+    },
+    #[error("{file}: key `{key}`{origin}: {reason}")]
+    Key {
+        file: PathBuf,
+        key: String,
+        origin: &'static str,
+        reason: String,
+    },
+    #[error("{file}: {err}")]
+    Range { file: PathBuf, err: CheckError },
+    #[error("{file}: [{table}]: {source}")]
+    Library {
+        file: PathBuf,
+        table: &'static str,
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    #[error("--set {arg}: {reason}")]
+    Set { arg: String, reason: String },
+}
+
+/// `[process]`: what the launcher derives for a process from the whole launch config.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProcessTable {
+    /// Bus frames (= FSW cycles) per second: the launch file's `fsw.rate_hz`.
+    pub frame_rate_hz: f64,
+}
+
+/// The tables every process reads: what the run is and how its loops are paced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProcessTables {
+    pub process: ProcessTable,
+    pub run: RunConfig,
+    pub timing: TimingConfig,
+    pub ros2: Ros2Config,
+    pub cores: CoresConfig,
+}
+
+impl ProcessTables {
+    /// The length of one frame (s).
+    pub fn frame_dt_s(&self) -> f64 {
+        1.0 / self.process.frame_rate_hz
+    }
+
+    /// Every range check of the process tables, the ones across tables included.
+    pub fn check(&self) -> Result<(), CheckError> {
+        // The launch file's `fsw.rate_hz` has the FSW's own, tighter range; this bound only
+        // keeps a hand-written process file's frame length finite and positive.
+        in_range(
+            "process.frame_rate_hz",
+            self.process.frame_rate_hz,
+            1.0,
+            10_000.0,
+            "Hz",
+        )?;
+        self.run.check()?;
+        self.timing.check()?;
+        self.ros2.check()?;
+        self.cores.check()?;
+        // The FSW's lead before the plant's frame must leave it the rest of its frame.
+        let half_frame_us = self.frame_dt_s() * 1e6 / 2.0;
+        in_range(
+            "timing.fsw_lead_us",
+            self.timing.fsw_lead_us,
+            0.0,
+            half_frame_us.min(5000.0),
+            "us (at most half a frame)",
+        )?;
+        // A paced lockstep frame must be well inside the lockstep watchdog's frame, or every
+        // paced gap between two frames would count as a silent peer.
+        if self.run.lockstep_speedup_max != 0.0 {
+            let timeout_ms = self.run.lockstep_frame_timeout_ms;
+            let min = (2.0 * self.frame_dt_s() * 1e3 / timeout_ms).max(LOCKSTEP_SPEEDUP_MIN);
+            in_range(
+                "run.lockstep_speedup_max",
+                self.run.lockstep_speedup_max,
+                min,
+                LOCKSTEP_SPEEDUP_MAX,
+                &format!(
+                    "x real time (a paced frame at most half of run.lockstep_frame_timeout_ms = {timeout_ms} ms), or 0 (unpaced)"
+                ),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The resolved config file of one process: the process tables and its library's table
+/// `own`, named `table` in the file (`fsw` or `plant`).
+#[derive(Debug, Clone)]
+pub struct ProcessConfig<S> {
+    pub tables: ProcessTables,
+    pub table: &'static str,
+    pub own: S,
+}
+
+impl<S: Serialize + DeserializeOwned + Default> ProcessConfig<S> {
+    /// Reads and checks `file` (written by the launcher, or by hand for a process started
+    /// alone); `check` is the library's own range check of its table `table`.
+    pub fn load<E: std::error::Error + Send + Sync + 'static>(
+        file: &Path,
+        table: &'static str,
+        check: impl Fn(&S) -> Result<(), E>,
+    ) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, file, table, check)
+    }
+
+    /// As [`Self::load`], from text; `file` only names the source in messages.
+    pub fn parse<E: std::error::Error + Send + Sync + 'static>(
+        text: &str,
+        file: &Path,
+        table: &'static str,
+        check: impl Fn(&S) -> Result<(), E>,
+    ) -> Result<Self, ConfigError> {
+        let doc = parse_toml(text, file)?;
+        refuse_unknown_tables(
+            &doc,
+            file,
+            &["process", "run", "timing", "ros2", "cores", table],
+        )?;
+        let none = BTreeSet::new();
+        let get = |name: &str| doc.get(name).cloned();
+        let Some(process) = get("process") else {
+            return Err(ConfigError::Key {
+                file: file.to_path_buf(),
+                key: "process".into(),
+                origin: "",
+                reason: "missing: a process config has a [process] table (frame_rate_hz)".into(),
+            });
+        };
+        let tables = ProcessTables {
+            process: ProcessTable::deserialize(process).map_err(|e| ConfigError::Key {
+                file: file.to_path_buf(),
+                key: "process".into(),
+                origin: "",
+                reason: e.to_string().trim().replace('\n', " "),
+            })?,
+            run: section(file, "run", get("run"), &none)?,
+            timing: section(file, "timing", get("timing"), &none)?,
+            ros2: section(file, "ros2", get("ros2"), &none)?,
+            cores: section(file, "cores", get("cores"), &none)?,
+        };
+        let own: S = section(file, table, get(table), &none)?;
+        tables.check().map_err(|err| ConfigError::Range {
+            file: file.to_path_buf(),
+            err,
+        })?;
+        check(&own).map_err(|e| ConfigError::Library {
+            file: file.to_path_buf(),
+            table,
+            source: Box::new(e),
+        })?;
+        Ok(Self { tables, table, own })
+    }
+}
+
+impl<S: Serialize> ProcessConfig<S> {
+    /// The file as TOML, every key resolved.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let mut doc = toml::Table::try_from(&self.tables)?;
+        doc.insert(self.table.to_string(), toml::Value::try_from(&self.own)?);
+        toml::to_string(&doc)
+    }
+}
+
+/// Parses config text as one TOML table.
+pub fn parse_toml(text: &str, file: &Path) -> Result<toml::Table, ConfigError> {
+    toml::from_str(text).map_err(|e| ConfigError::Syntax {
+        file: file.to_path_buf(),
+        reason: e.to_string(),
+    })
+}
+
+/// Refuses a table not named in `allowed`.
+pub fn refuse_unknown_tables(
+    table: &toml::Table,
+    file: &Path,
+    allowed: &[&str],
+) -> Result<(), ConfigError> {
+    match table.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(key) => Err(ConfigError::UnknownTable {
+            file: file.to_path_buf(),
+            table: key.clone(),
+            allowed: allowed.join(", "),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Deserialises table `name`; on failure finds the key at fault by trying each key alone on
+/// top of the defaults, so a type error names its key. `set_keys`: the keys given by
+/// `--set`, named as such in the message.
+pub fn section<T: Serialize + DeserializeOwned + Default>(
+    file: &Path,
+    name: &str,
+    value: Option<toml::Value>,
+    set_keys: &BTreeSet<String>,
+) -> Result<T, ConfigError> {
+    let Some(value) = value else {
+        return Ok(T::default());
+    };
+    let key_err = |key: String, reason: String| ConfigError::Key {
+        file: file.to_path_buf(),
+        origin: if set_keys.contains(&key) {
+            " (from --set)"
+        } else {
+            ""
+        },
+        key,
+        reason,
+    };
+    let toml::Value::Table(table) = value else {
+        return Err(key_err(
+            name.to_string(),
+            format!("must be a table [{name}]"),
+        ));
+    };
+    match T::deserialize(toml::Value::Table(table.clone())) {
+        Ok(v) => Ok(v),
+        Err(whole) => {
+            let defaults = toml::Table::try_from(T::default()).unwrap_or_default();
+            for (key, v) in &table {
+                let mut alone = defaults.clone();
+                alone.insert(key.clone(), v.clone());
+                if let Err(e) = T::deserialize(toml::Value::Table(alone)) {
+                    return Err(key_err(
+                        format!("{name}.{key}"),
+                        e.to_string().trim().replace('\n', " "),
+                    ));
+                }
+            }
+            Err(key_err(
+                name.to_string(),
+                whole.to_string().trim().replace('\n', " "),
+            ))
+        }
+    }
+}
