@@ -42,7 +42,7 @@ cargo test --workspace --release --locked
 # time; opt in on one. They fly alone, after everything else.
 if [[ "${ZULU_REALTIME_TESTS:-0}" == 1 ]]; then
   echo "== real-time budget tests (ZULU_REALTIME_TESTS=1)"
-  cargo test --release --locked -p zulu --test timing_realtime -- --ignored --test-threads=1
+  cargo test --release --locked -p zulu_tests --test timing_realtime -- --ignored --test-threads=1
 fi
 
 # --- ROS 2 (tests/ros2, docs/ros2.md) ------------------------------------------------------

@@ -1,5 +1,5 @@
 //! Flies the FSW against the plant in one process, frame by frame (no bus), and checks the
-//! result against the flight envelope of `/work/shared/reference/seed-analysis.md`. A design
+//! result against the flight envelope of `docs/seed.md`. A design
 //! tool for the GNC team (the end-to-end tests over the bus belong to `tests/`).
 //!
 //! `cargo run -p zulu_fsw --release --example fly_in_process [-- --ycg-ft 0.5 --wind --noise]`

@@ -1,20 +1,30 @@
 //! Proof that the control cycle allocates nothing: a counting global allocator around
 //! `FlightSoftware::step` over a whole flight profile, including rejected frames and safe
-//! mode. (One test in this binary, so no other test allocates concurrently.)
+//! mode. Only the test's own thread is counted: the test harness's threads allocate when they
+//! like (a loaded machine makes libtest's reporting overlap the counted window).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 struct Counting;
 
-static COUNTING: AtomicBool = AtomicBool::new(false);
+thread_local! {
+    /// Whether this thread's allocations are counted (const-initialised, no destructor: safe
+    /// to read from inside the allocator).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
 static ALLOCS: AtomicU64 = AtomicU64::new(0);
+
+fn counting() -> bool {
+    COUNTING.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
+        if counting() {
             ALLOCS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.alloc(layout) }
@@ -23,7 +33,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
+        if counting() {
             ALLOCS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.realloc(ptr, layout, new_size) }
@@ -52,7 +62,7 @@ fn step_never_allocates() {
     };
     let mut fsw2 = zulu_fsw::FlightSoftware::new(common::params(), cfg).unwrap();
     let mut sink = 0.0;
-    COUNTING.store(true, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     for f in &frames {
         let c = fsw.step(f);
         let c2 = fsw2.step(f);
@@ -73,7 +83,7 @@ fn step_never_allocates() {
         };
         sink += fsw.apply_ground_command(&g).is_ok() as u8 as f64;
     }
-    COUNTING.store(false, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     assert!(sink.is_finite());
     assert!(
         fsw2.telemetry().frames_accepted > 4000,

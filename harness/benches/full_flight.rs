@@ -5,7 +5,7 @@
 //!   "flight" is the launcher's supervised span (both processes start to both exit, from
 //!   `summary.json`), "zulu fly" adds the merge and the outputs (`flight.csv`, mcap, plots).
 //!
-//! `cargo bench -p zulu --bench full_flight [-- RUNS]` (default 3 runs per row; the median is
+//! `cargo bench -p zulu_harness --bench full_flight [-- RUNS]` (default 3 runs per row; the median is
 //! printed). Needs the `plant` and `fsw` binaries of the same profile (`cargo build --release
 //! -p zulu_plant_app -p zulu_fsw_app`, or `cargo bench --workspace`).
 

@@ -401,7 +401,7 @@ pub fn fly<F: FswSection, P: Section>(
         serde_json::to_string_pretty(&summary).unwrap_or_default(),
     )
     .map_err(|e| FlyError::Flight(format!("cannot write summary.json: {e}")))?;
-    // flight.mcap, plots/*.png, envelope.md from the records just merged (tests/src/output).
+    // flight.mcap, plots/*.png, envelope.md from the records just merged (harness/src/output).
     match crate::output::finish_run_outputs(&out, mcap, fsw_table) {
         // The CSVs hold every recorded value bit for bit and flight.mcap every bus message:
         // the binary records are redundant now (kept when anything made from them failed).

@@ -143,7 +143,7 @@ fn rows_to_csv<T: RecordRow>(
     readable: Option<&ReadableColumns<T>>,
     keep_table: bool,
 ) -> Result<Converted, String> {
-    let file = RecordFile::read(bin)?;
+    let file = RecordFile::read(bin).map_err(|e| e.to_string())?;
     let (rows, dropped_partial) = file
         .decode_rows::<T>()
         .map_err(|e| format!("{}: {e}", bin.display()))?;

@@ -3,7 +3,7 @@
 //! flight condition (engines lit, qbar ~ 200 psf, gimbals moving). Target: <= 1 us per RK4
 //! substep on the project machine.
 //!
-//! Run: `CARGO_TARGET_DIR=/work/target-sixdof cargo bench -p zulu_plant --bench plant_step`
+//! Run: `cargo bench -p zulu_plant --bench plant_step`
 
 use std::hint::black_box;
 

@@ -3,7 +3,7 @@
 //! core, while the time this thread spent on a CPU (`/proc/thread-self/schedstat`, field 1)
 //! does not. Prints one line per case: substeps, wall ns/substep, on-CPU ns/substep, ratio.
 //!
-//! Run: `CARGO_TARGET_DIR=/work/target-sixdof cargo bench -p zulu_plant --bench substep_cpu_time`
+//! Run: `cargo bench -p zulu_plant --bench substep_cpu_time`
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -11,7 +11,7 @@ use zulu_msgs::Time;
 /// frame rate passes every frame. Integer arithmetic only: no allocation, no float drift.
 ///
 /// ```
-/// use zulu::proc::Decimator;
+/// use zulu_runtime::Decimator;
 /// use zulu_msgs::Time;
 /// let mut d = Decimator::new(25.0, 10_000_000); // 25 Hz out of 100 Hz frames
 /// let passed: Vec<u64> = (0..12u64)

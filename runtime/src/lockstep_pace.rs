@@ -24,7 +24,7 @@ impl LockstepPace {
     /// `None` when unpaced (`speedup_max` 0: as fast as the machine allows).
     ///
     /// ```
-    /// use zulu::proc::LockstepPace;
+    /// use zulu_runtime::LockstepPace;
     /// assert!(LockstepPace::new(10_000_000, 0.0).is_none());
     /// let mut pace = LockstepPace::new(10_000_000, 20.0).unwrap(); // 10 ms frames at 20x
     /// assert_eq!(pace.release_ns(1_000), 1_000); // the first frame goes at once

@@ -41,52 +41,128 @@ pub trait RecordRow: Serialize + DeserializeOwned + Default + Send + 'static {
     /// The message type of each part of a row, in recording order.
     const PARTS: &'static [&'static str];
     /// Appends the row's parts to `out`, each framed by [`append_message`].
-    fn encode(&self, out: &mut Vec<u8>) -> Result<(), String>;
+    fn encode(&self, out: &mut Vec<u8>) -> Result<(), RecordError>;
     /// The row back from its parts' payloads (`parts.len() == PARTS.len()`).
-    fn decode(parts: &[&[u8]]) -> Result<Self, String>;
+    fn decode(parts: &[&[u8]]) -> Result<Self, RecordError>;
+}
+
+/// Why a record could not be encoded, or a record file read back.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("CDR: {0}")]
+    Cdr(#[from] cdr_encoding::Error),
+    #[error("message of {0} bytes, over the 4 GiB a frame can hold")]
+    TooLong(usize),
+    #[error("message without the CDR_LE encapsulation header")]
+    NoEncapsulation,
+    #[error("CDR: {left} bytes left over after the message ({used} of {total})")]
+    LeftOver {
+        left: usize,
+        used: usize,
+        total: usize,
+    },
+    #[error("columns: {0}")]
+    Columns(#[from] crate::record_row::RowError),
+    #[error("{path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("not a Zulu record file (no ZULUREC header)")]
+    NotARecordFile,
+    #[error("record header cut short")]
+    ShortHeader,
+    #[error("record format version {0}, this build reads version {FORMAT_VERSION}")]
+    Version(u32),
+    #[error("holds {found} rows ({found_parts}), expected {expected} ({expected_parts})")]
+    RowType {
+        found: String,
+        found_parts: String,
+        expected: &'static str,
+        expected_parts: String,
+    },
+    #[error("{row_type} recorded with another layout ({difference})")]
+    Layout {
+        row_type: &'static str,
+        difference: String,
+    },
+    #[error("{part}: {source}")]
+    Part {
+        part: &'static str,
+        #[source]
+        source: Box<RecordError>,
+    },
+    #[error("row {row}: {source}")]
+    Row {
+        row: usize,
+        #[source]
+        source: Box<RecordError>,
+    },
+    #[error("{path}: {source}")]
+    File {
+        path: std::path::PathBuf,
+        #[source]
+        source: Box<RecordError>,
+    },
+}
+
+impl RecordError {
+    /// This error, said of part `part` of a row.
+    pub fn in_part(self, part: &'static str) -> Self {
+        Self::Part {
+            part,
+            source: Box::new(self),
+        }
+    }
+    /// This error, said of row `row` of a file.
+    pub fn in_row(self, row: usize) -> Self {
+        Self::Row {
+            row,
+            source: Box::new(self),
+        }
+    }
 }
 
 /// The CSV header line of `T` (its leaves, as `record_row::row_names` names them).
-pub fn column_line<T: RecordRow>() -> Result<String, String> {
-    crate::record_row::row_names(&T::default())
-        .map(|n| n.join(","))
-        .map_err(|e| e.to_string())
+pub fn column_line<T: RecordRow>() -> Result<String, RecordError> {
+    Ok(crate::record_row::row_names(&T::default())?.join(","))
 }
 
 /// Appends `msg` as a ROS 2 serialized message (CDR_LE header + little-endian CDR), unframed.
 /// CDR alignment counts from the byte after the encapsulation header, as on the wire.
-pub fn append_cdr<P: Serialize>(out: &mut Vec<u8>, msg: &P) -> Result<(), String> {
+pub fn append_cdr<P: Serialize>(out: &mut Vec<u8>, msg: &P) -> Result<(), RecordError> {
     out.extend_from_slice(&CDR_LE_HEADER);
-    cdr_encoding::to_writer::<P, byteorder::LittleEndian, _>(&mut *out, msg)
-        .map_err(|e| e.to_string())
+    Ok(cdr_encoding::to_writer::<P, byteorder::LittleEndian, _>(
+        &mut *out, msg,
+    )?)
 }
 
 /// Appends `msg` framed: u32 length, then the serialized message. Writes into `out`'s
 /// spare capacity: no allocation once `out` has grown to a message's size.
-pub fn append_message<P: Serialize>(out: &mut Vec<u8>, msg: &P) -> Result<(), String> {
+pub fn append_message<P: Serialize>(out: &mut Vec<u8>, msg: &P) -> Result<(), RecordError> {
     let at = out.len();
     out.extend_from_slice(&[0; 4]);
     append_cdr(out, msg)?;
-    let len = u32::try_from(out.len() - at - 4).map_err(|_| "message over 4 GiB".to_string())?;
+    let n = out.len() - at - 4;
+    let len = u32::try_from(n).map_err(|_| RecordError::TooLong(n))?;
     out[at..at + 4].copy_from_slice(&len.to_le_bytes());
     Ok(())
 }
 
 /// One serialized message (with its encapsulation header) back into `P`; every byte must
 /// be used (a layout mismatch shows as leftover or missing bytes).
-pub fn decode_message<P: DeserializeOwned>(payload: &[u8]) -> Result<P, String> {
+pub fn decode_message<P: DeserializeOwned>(payload: &[u8]) -> Result<P, RecordError> {
     let body = payload
         .strip_prefix(&CDR_LE_HEADER)
-        .ok_or("message without the CDR_LE encapsulation header")?;
-    let (msg, used) = cdr_encoding::from_bytes::<P, byteorder::LittleEndian>(body)
-        .map_err(|e| format!("CDR: {e}"))?;
+        .ok_or(RecordError::NoEncapsulation)?;
+    let (msg, used) = cdr_encoding::from_bytes::<P, byteorder::LittleEndian>(body)?;
     if used != body.len() {
-        return Err(format!(
-            "CDR: {} bytes left over after the message ({} of {})",
-            body.len() - used,
+        return Err(RecordError::LeftOver {
+            left: body.len() - used,
             used,
-            body.len()
-        ));
+            total: body.len(),
+        });
     }
     Ok(msg)
 }
@@ -151,32 +227,36 @@ impl<'a> Cursor<'a> {
 
 impl RecordFile {
     /// Reads and checks the header of `path`; errors name the file.
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Self::from_bytes(bytes).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self, RecordError> {
+        let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_bytes(bytes).map_err(|e| RecordError::File {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })
     }
 
-    fn from_bytes(bytes: Vec<u8>) -> Result<Self, String> {
+    fn from_bytes(bytes: Vec<u8>) -> Result<Self, RecordError> {
         let mut c = Cursor {
             bytes: &bytes,
             at: 0,
         };
         if c.take(MAGIC.len()) != Some(&MAGIC[..]) {
-            return Err("not a Zulu record file (no ZULUREC header)".into());
+            return Err(RecordError::NotARecordFile);
         }
-        let short = || "record header cut short".to_string();
-        let version = c.u32().ok_or_else(short)?;
+        let short = RecordError::ShortHeader;
+        let version = c.u32().ok_or(short)?;
         if version != FORMAT_VERSION {
-            return Err(format!(
-                "record format version {version}, this build reads version {FORMAT_VERSION}"
-            ));
+            return Err(RecordError::Version(version));
         }
-        let row_type = c.str().ok_or_else(short)?;
-        let k = c.u32().ok_or_else(short)?;
+        let row_type = c.str().ok_or(RecordError::ShortHeader)?;
+        let k = c.u32().ok_or(RecordError::ShortHeader)?;
         let parts = (0..k)
-            .map(|_| c.str().ok_or_else(short))
+            .map(|_| c.str().ok_or(RecordError::ShortHeader))
             .collect::<Result<Vec<_>, _>>()?;
-        let columns = c.str().ok_or_else(short)?;
+        let columns = c.str().ok_or(RecordError::ShortHeader)?;
         let body = c.at;
         Ok(Self {
             header: RecordHeader {
@@ -191,16 +271,15 @@ impl RecordFile {
     }
 
     /// Checks that the file holds rows of `T` as this build lays them out.
-    pub fn expect<T: RecordRow>(&self) -> Result<(), String> {
+    pub fn expect<T: RecordRow>(&self) -> Result<(), RecordError> {
         let h = &self.header;
         if h.row_type != T::ROW_TYPE || h.parts != T::PARTS {
-            return Err(format!(
-                "holds {} rows ({}), expected {} ({})",
-                h.row_type,
-                h.parts.join(", "),
-                T::ROW_TYPE,
-                T::PARTS.join(", ")
-            ));
+            return Err(RecordError::RowType {
+                found: h.row_type.clone(),
+                found_parts: h.parts.join(", "),
+                expected: T::ROW_TYPE,
+                expected_parts: T::PARTS.join(", "),
+            });
         }
         let want = column_line::<T>()?;
         if h.columns != want {
@@ -211,10 +290,10 @@ impl RecordFile {
                 .find(|(a, b)| a != b)
                 .map(|(a, b)| format!("`{a}` where this build has `{b}`"))
                 .unwrap_or_else(|| "a different number of columns".into());
-            return Err(format!(
-                "{} recorded with another layout ({first})",
-                T::ROW_TYPE
-            ));
+            return Err(RecordError::Layout {
+                row_type: T::ROW_TYPE,
+                difference: first,
+            });
         }
         Ok(())
     }
@@ -246,13 +325,13 @@ impl RecordFile {
 
     /// Decodes every complete row as `T` (checked with [`Self::expect`] first); the bool
     /// says a partial last message or row was dropped.
-    pub fn decode_rows<T: RecordRow>(&self) -> Result<(Vec<T>, bool), String> {
+    pub fn decode_rows<T: RecordRow>(&self) -> Result<(Vec<T>, bool), RecordError> {
         self.expect::<T>()?;
         let (msgs, cut) = self.row_messages();
         let rows = msgs
             .chunks_exact(T::PARTS.len())
             .enumerate()
-            .map(|(i, parts)| T::decode(parts).map_err(|e| format!("row {i}: {e}")))
+            .map(|(i, parts)| T::decode(parts).map_err(|e| e.in_row(i)))
             .collect::<Result<Vec<_>, _>>()?;
         Ok((rows, cut))
     }
@@ -303,8 +382,9 @@ mod tests {
         assert!(decode_message::<PlantTruth>(&framed[4..framed.len() - 1]).is_err());
         let mut long = framed[4..].to_vec();
         long.extend_from_slice(&[0; 8]);
-        assert!(decode_message::<PlantTruth>(&long)
-            .unwrap_err()
-            .contains("left over"));
+        assert!(matches!(
+            decode_message::<PlantTruth>(&long),
+            Err(RecordError::LeftOver { left: 8, .. })
+        ));
     }
 }

@@ -12,7 +12,7 @@ use zulu_msgs::{
     SensorFrame,
 };
 
-use crate::record_file::{append_message, decode_message, RecordRow};
+use crate::record_file::{append_message, decode_message, RecordError, RecordRow};
 
 /// The extension of a binary record file.
 pub const RECORD_EXT: &str = "rec";
@@ -92,10 +92,10 @@ macro_rules! single_message_row {
         impl RecordRow for $t {
             const ROW_TYPE: &'static str = $name;
             const PARTS: &'static [&'static str] = &[$name];
-            fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+            fn encode(&self, out: &mut Vec<u8>) -> Result<(), RecordError> {
                 append_message(out, self)
             }
-            fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+            fn decode(parts: &[&[u8]]) -> Result<Self, RecordError> {
                 decode_message(parts[0])
             }
         }
@@ -116,14 +116,14 @@ impl RecordRow for FswRecord {
         "zulu_msgs/msg/FswTelemetry",
         "zulu_msgs/msg/ActuatorCommand",
     ];
-    fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+    fn encode(&self, out: &mut Vec<u8>) -> Result<(), RecordError> {
         append_message(out, &self.telemetry)?;
         append_message(out, &self.command)
     }
-    fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+    fn decode(parts: &[&[u8]]) -> Result<Self, RecordError> {
         Ok(Self {
-            telemetry: decode_message(parts[0]).map_err(|e| format!("telemetry: {e}"))?,
-            command: decode_message(parts[1]).map_err(|e| format!("command: {e}"))?,
+            telemetry: decode_message(parts[0]).map_err(|e| e.in_part("telemetry"))?,
+            command: decode_message(parts[1]).map_err(|e| e.in_part("command"))?,
         })
     }
 }
@@ -134,14 +134,14 @@ impl RecordRow for GroundCommandRecord {
         "zulu_msgs/msg/GroundCommand",
         "zulu_msgs/msg/GroundCommandVerdict",
     ];
-    fn encode(&self, out: &mut Vec<u8>) -> Result<(), String> {
+    fn encode(&self, out: &mut Vec<u8>) -> Result<(), RecordError> {
         append_message(out, &self.command)?;
         append_message(out, &self.verdict)
     }
-    fn decode(parts: &[&[u8]]) -> Result<Self, String> {
+    fn decode(parts: &[&[u8]]) -> Result<Self, RecordError> {
         Ok(Self {
-            command: decode_message(parts[0]).map_err(|e| format!("command: {e}"))?,
-            verdict: decode_message(parts[1]).map_err(|e| format!("verdict: {e}"))?,
+            command: decode_message(parts[0]).map_err(|e| e.in_part("command"))?,
+            verdict: decode_message(parts[1]).map_err(|e| e.in_part("verdict"))?,
         })
     }
 }

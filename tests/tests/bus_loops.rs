@@ -105,8 +105,7 @@ fn loop_config_with(frames: u64, sets: &[String]) -> LoopConfig {
 struct TestFsw {}
 impl zulu_harness::config::Section for TestFsw {
     const TABLE: &'static str = "fsw";
-    type Error = std::convert::Infallible;
-    fn check(&self) -> Result<(), Self::Error> {
+    fn check(&self) -> Result<(), zulu_harness::config::CheckError> {
         Ok(())
     }
 }
@@ -120,8 +119,7 @@ impl zulu_harness::config::FswSection for TestFsw {
 struct TestPlant {}
 impl zulu_harness::config::Section for TestPlant {
     const TABLE: &'static str = "plant";
-    type Error = std::convert::Infallible;
-    fn check(&self) -> Result<(), Self::Error> {
+    fn check(&self) -> Result<(), zulu_harness::config::CheckError> {
         Ok(())
     }
 }

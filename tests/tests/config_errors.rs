@@ -146,16 +146,30 @@ fn out_of_range_values_say_what_is_allowed() {
     );
     has(
         &refuse("[fsw]\nground_command_max_age_s = 0\n", &[]),
-        &["[fsw]", "ground_command_max_age_s", "(0.0, 600.0]"],
+        &["`fsw.ground_command_max_age_s` = 0", "allowed (0.0, 600.0]"],
     );
-    // The libraries' own ranges, under their table.
+    // The libraries' own ranges, in the shape of every other table: the full dotted key,
+    // the value, what is allowed.
     has(
         &refuse("[fsw]\nrate_hz = 1000\n", &[]),
-        &["bad.toml", "[fsw]", "rate_hz", "50..=400"],
+        &["bad.toml", "key `fsw.rate_hz` = 1000", "allowed 50..=400"],
     );
     has(
         &refuse("[plant]\nsubstep_s = 0.5\n", &[]),
-        &["bad.toml", "[plant]", "substep_s", "0.01"],
+        &["bad.toml", "key `plant.substep_s` = 0.5", "0.01"],
+    );
+    // Nested keys by their full dotted path, and the known key an unknown one is closest to.
+    has(
+        &refuse("[fsw.limits]\ngyro_max_rad_s = \"fast\"\n", &[]),
+        &["bad.toml", "`fsw.limits.gyro_max_rad_s`"],
+    );
+    has(
+        &refuse("[fsw.limits]\ngyro_max = 2.0\n", &[]),
+        &["`fsw.limits.gyro_max`", "did you mean `gyro_max_rad_s`?"],
+    );
+    has(
+        &refuse("[run]\ndurations_s = 3\n", &[]),
+        &["did you mean `duration_s`?"],
     );
 }
 

@@ -409,14 +409,18 @@ fn a_restarted_fsw_is_picked_up_again() {
     .map(|s| s.to_string())
     .collect();
     let cfg = zulu_harness::config::ZuluConfig::load(&config("nominal_iox2.toml"), &sets).unwrap();
-    let cfg_path = dir.join("config.toml");
-    std::fs::write(&cfg_path, cfg.to_toml()).unwrap();
+    // Each process reads its own resolved file, as `zulu fly` writes them.
+    let fsw_cfg = dir.join("fsw_config.toml");
+    std::fs::write(&fsw_cfg, cfg.fsw_process().to_toml().unwrap()).unwrap();
+    let plant_cfg = dir.join("plant_config.toml");
+    std::fs::write(&plant_cfg, cfg.plant_process().to_toml().unwrap()).unwrap();
     let prefix = zulu_bus::iox2::RunPrefix::unique();
     let bin = |name: &str| zulu().with_file_name(name);
     let start = |name: &str, out: &Path| {
+        let cfg_path = if name == "fsw" { &fsw_cfg } else { &plant_cfg };
         Command::new(bin(name))
             .arg("--config")
-            .arg(&cfg_path)
+            .arg(cfg_path)
             .arg("--out")
             .arg(out)
             .args(["--prefix", prefix.as_str()])

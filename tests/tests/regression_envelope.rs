@@ -1,6 +1,6 @@
 //! Full-flight SIL regression (issue 5): the nominal lockstep flight over iceoryx2, flown once
 //! through `zulu fly` (two processes) and shared by every test here:
-//! * each row of the seed envelope (`shared/reference/seed-analysis.md`, last section) is its
+//! * each row of the seed envelope (`docs/seed.md`, last section) is its
 //!   own test, the measured value in its failure message;
 //! * the golden tier (`tests/golden/nominal_iox2/`): altitude 0.5 %, speed 0.2 %, gamma
 //!   0.2 deg, MaxQ 1 % anywhere in flight; `ZULU_UPDATE_GOLDEN=1` rewrites it (an explicit,

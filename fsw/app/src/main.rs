@@ -50,6 +50,15 @@ impl FlightComputer for Fsw {
 fn run(args: &ProcArgs) -> Result<(), String> {
     let cfg = ProcessConfig::<FswConfig>::load(&args.config, "fsw", FswConfig::validate)
         .map_err(|e| e.to_string())?;
+    // The FSW's cycle is the bus frame: a process file whose two rates disagree is refused.
+    if f64::from(cfg.own.rate_hz) != cfg.tables.process.frame_rate_hz {
+        return Err(format!(
+            "{}: fsw.rate_hz = {} but process.frame_rate_hz = {}: the FSW cycles once per frame",
+            args.config.display(),
+            cfg.own.rate_hz,
+            cfg.tables.process.frame_rate_hz
+        ));
+    }
     let lc = LoopConfig::new(&cfg.tables, Role::Fsw, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
     if cfg.tables.run.mode == Mode::Lockstep {

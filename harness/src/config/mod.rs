@@ -28,10 +28,9 @@ pub use zulu_tables::ZuluConfig;
 pub trait Section: Serialize + DeserializeOwned + Default + Clone + Debug {
     /// The table's name in a config file.
     const TABLE: &'static str;
-    /// Why the library refuses a value.
-    type Error: std::error::Error + Send + Sync + 'static;
-    /// Range checks of the library; the error names the key and what is allowed.
-    fn check(&self) -> Result<(), Self::Error>;
+    /// Range checks of the library; the error names the full dotted key, the value and what
+    /// is allowed, as every other table's.
+    fn check(&self) -> Result<(), CheckError>;
 }
 
 /// The `[fsw]` table also sets the frame rate of the whole run.
@@ -88,29 +87,17 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
             ros2: section(&file_buf, "ros2", get("ros2"), &set_keys)?,
             cores: section(&file_buf, "cores", get("cores"), &set_keys)?,
         };
-        cfg.check().map_err(|e| match e {
-            Checked::Range(err) => ConfigError::Range {
-                file: file_buf.clone(),
-                err,
-            },
-            Checked::Library(table, source) => ConfigError::Library {
-                file: file_buf.clone(),
-                table,
-                source,
-            },
+        cfg.check().map_err(|err| ConfigError::Range {
+            file: file_buf.clone(),
+            err,
         })?;
         Ok(cfg)
     }
 
-    fn check(&self) -> Result<(), Checked> {
-        self.fsw
-            .check()
-            .map_err(|e| Checked::Library("fsw", Box::new(e)))?;
-        self.process_tables().check().map_err(Checked::Range)?;
-        self.plant
-            .check()
-            .map_err(|e| Checked::Library("plant", Box::new(e)))?;
-        Ok(())
+    fn check(&self) -> Result<(), CheckError> {
+        self.fsw.check()?;
+        self.process_tables().check()?;
+        self.plant.check()
     }
 
     /// The tables every process reads, as the launch file resolves them.
@@ -154,11 +141,6 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
     pub fn frame_dt_s(&self) -> f64 {
         1.0 / self.fsw.rate_hz()
     }
-}
-
-enum Checked {
-    Range(CheckError),
-    Library(&'static str, Box<dyn std::error::Error + Send + Sync>),
 }
 
 /// Applies `KEY=VALUE` (VALUE in TOML syntax; a bare word is a string); returns KEY.

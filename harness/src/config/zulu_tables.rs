@@ -1,12 +1,20 @@
-//! The real `[fsw]` and `[plant]` tables: the libraries' own config types.
+//! The real `[fsw]` and `[plant]` tables: the libraries' own config types, their range errors
+//! in the one shape every table reports (`CheckError { key, value, allowed }`, the key dotted
+//! from the table's name).
 
-use super::{FswSection, LaunchConfig, Section};
+use super::{CheckError, FswSection, LaunchConfig, Section};
 
 impl Section for zulu_fsw::FswConfig {
     const TABLE: &'static str = "fsw";
-    type Error = zulu_fsw::FswError;
-    fn check(&self) -> Result<(), Self::Error> {
-        self.validate()
+    fn check(&self) -> Result<(), CheckError> {
+        self.validate().map_err(|e| match e {
+            zulu_fsw::FswError::Config {
+                key,
+                value,
+                allowed,
+            } => CheckError::new(&format!("fsw.{key}"), value, &format!("allowed {allowed}")),
+            other => CheckError::new("fsw", "", &other.to_string()),
+        })
     }
 }
 
@@ -18,9 +26,14 @@ impl FswSection for zulu_fsw::FswConfig {
 
 impl Section for zulu_plant::PlantConfig {
     const TABLE: &'static str = "plant";
-    type Error = zulu_plant::ConfigError;
-    fn check(&self) -> Result<(), Self::Error> {
-        self.validate()
+    fn check(&self) -> Result<(), CheckError> {
+        self.validate().map_err(|e| {
+            CheckError::new(
+                &format!("plant.{}", e.key),
+                &e.value,
+                &format!("allowed {}", e.allowed),
+            )
+        })
     }
 }
 

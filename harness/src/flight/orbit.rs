@@ -22,8 +22,8 @@ pub struct OrbitElements {
 /// ```
 /// // A circular equatorial orbit at 200 km.
 /// let r_m = (6378.137 + 200.0) * 1e3;
-/// let v = (zulu::flight::orbit::MU_M3_S2 / r_m).sqrt();
-/// let e = zulu::flight::orbit::elements([r_m / 0.3048, 0.0, 0.0], [0.0, v / 0.3048, 0.0]);
+/// let v = (zulu_harness::flight::orbit::MU_M3_S2 / r_m).sqrt();
+/// let e = zulu_harness::flight::orbit::elements([r_m / 0.3048, 0.0, 0.0], [0.0, v / 0.3048, 0.0]);
 /// assert!((e.perigee_km - 200.0).abs() < 1e-6 && (e.apogee_km.unwrap() - 200.0).abs() < 1e-6);
 /// assert!(e.inclination_deg.abs() < 1e-9);
 /// ```

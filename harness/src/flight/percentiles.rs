@@ -13,7 +13,7 @@ pub struct Percentiles {
 /// Nearest-rank percentiles of `v` (empty: all zero).
 ///
 /// ```
-/// let p = zulu::flight::percentiles::percentiles((1..=1000).map(|x| x as f64).collect());
+/// let p = zulu_harness::flight::percentiles::percentiles((1..=1000).map(|x| x as f64).collect());
 /// assert_eq!((p.p50, p.p99, p.p999, p.max), (500.0, 990.0, 999.0, 1000.0));
 /// ```
 pub fn percentiles(mut v: Vec<f64>) -> Percentiles {

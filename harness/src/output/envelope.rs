@@ -1,4 +1,4 @@
-//! The flight envelope of `shared/reference/seed-analysis.md` ("The envelope a full flight must
+//! The flight envelope of `docs/seed.md` ("The envelope a full flight must
 //! meet"), evaluated on one run's outputs. Each table row becomes one or more [`EnvelopeRow`]s
 //! with the measured value, so a test can assert each and print the value when it fails.
 //!

@@ -58,7 +58,7 @@ pub use zulu_runtime::record_file::CDR_LE_HEADER;
 /// record file holds per message).
 pub fn cdr_bytes<T: Serialize>(msg: &T) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
-    zulu_runtime::record_file::append_cdr(&mut out, msg)?;
+    zulu_runtime::record_file::append_cdr(&mut out, msg).map_err(|e| e.to_string())?;
     Ok(out)
 }
 
@@ -181,7 +181,8 @@ fn part_messages<'a, T: BusMessage>(
 /// the command (sequence: its `seq`; publish time: its stamp) and the verdict (sequence and
 /// publish time its own), both logged at the verdict's stamp.
 fn ground_messages(file: &RecordFile) -> Result<[Vec<Recorded<'_>>; 2], String> {
-    file.expect::<GroundCommandRecord>()?;
+    file.expect::<GroundCommandRecord>()
+        .map_err(|e| e.to_string())?;
     let (msgs, _) = file.row_messages();
     let (mut commands, mut verdicts) = (Vec::new(), Vec::new());
     for (i, row) in msgs.chunks_exact(2).enumerate() {
@@ -248,7 +249,7 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
         .map_err(mcap_err)?;
     let ground_path = rec_path(crate::record_csv::GROUND_COMMANDS_STEM);
     let ground = match ground_path.is_file() {
-        true => Some(RecordFile::read(&ground_path)?),
+        true => Some(RecordFile::read(&ground_path).map_err(|e| e.to_string())?),
         false => None,
     };
     let mut channels: Vec<(String, (&str, String), Vec<Recorded>)> = Vec::new();

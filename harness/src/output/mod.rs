@@ -1,6 +1,6 @@
 //! The run's derived outputs, written by `zulu fly` after the merge (`flight.csv`,
 //! `summary.json`): `flight.mcap`, `plots/*.png`, and `envelope.md` (the seed envelope of
-//! `shared/reference/seed-analysis.md` evaluated on the run). Also the golden-run tier used by
+//! `docs/seed.md` evaluated on the run). Also the golden-run tier used by
 //! the regression tests. See `docs/flight_records.md`.
 
 pub mod chart_style;

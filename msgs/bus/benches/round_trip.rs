@@ -1,4 +1,4 @@
-//! Bench binary (issue 6): the sensor-to-command round trip on iceoryx2 and on ROS 2, in the
+//! Bench binary: the sensor-to-command round trip on iceoryx2 and on ROS 2, in the
 //! same run, with the two endpoints pinned to the two cores of the flight machine.
 //!
 //! Two threads play one real-time frame each round: the "plant" thread (pinned to core

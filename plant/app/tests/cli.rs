@@ -1,4 +1,5 @@
-//! The `plant` binary on its own: it refuses a bad config with the file and key, and a plant
+//! The `plant` binary on its own, on a process config file written by hand (`[process]` and
+//! the tables it reads): it refuses a bad config with the file and key, and a plant
 //! whose FSW never shows up gives up after the connect timeout with a clear message.
 //! (Building this test also builds the `plant` binary the `zulu` launcher starts.)
 
@@ -15,7 +16,7 @@ fn dir(name: &str) -> std::path::PathBuf {
 fn a_bad_config_is_refused_naming_file_and_key() {
     let d = dir("bad");
     let cfg = d.join("config.toml");
-    std::fs::write(&cfg, "[plant]\nsubstep_s = 1.0\n").unwrap();
+    std::fs::write(&cfg, "[process]\nframe_rate_hz = 100.0\n[plant]\nsubstep_s = 1.0\n").unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_plant"))
         .arg("--config")
         .arg(&cfg)
@@ -39,7 +40,7 @@ fn without_an_fsw_the_plant_gives_up_after_the_connect_timeout() {
     let cfg = d.join("config.toml");
     std::fs::write(
         &cfg,
-        "[run]\nconnect_timeout_s = 0.3\n[cores]\nplant_core = -1\n",
+        "[process]\nframe_rate_hz = 100.0\n[run]\nconnect_timeout_s = 0.3\n[cores]\nplant_core = -1\n",
     )
     .unwrap();
     let prefix = format!("zulu_cli_alone_{}_", std::process::id());

@@ -234,9 +234,10 @@ pub fn refuse_unknown_tables(
     }
 }
 
-/// Deserialises table `name`; on failure finds the key at fault by trying each key alone on
-/// top of the defaults, so a type error names its key. `set_keys`: the keys given by
-/// `--set`, named as such in the message.
+/// Deserialises table `name`; on failure finds the key at fault, down to the innermost
+/// nested key (`fsw.limits.gyro_max_rad_s`), by trying each key alone on top of the defaults,
+/// so a type error names its full dotted key and an unknown key the known one it is closest to
+/// ("did you mean `duration_s`?"). `set_keys`: the keys given by `--set`, named as such.
 pub fn section<T: Serialize + DeserializeOwned + Default>(
     file: &Path,
     name: &str,
@@ -266,20 +267,181 @@ pub fn section<T: Serialize + DeserializeOwned + Default>(
         Ok(v) => Ok(v),
         Err(whole) => {
             let defaults = toml::Table::try_from(T::default()).unwrap_or_default();
-            for (key, v) in &table {
-                let mut alone = defaults.clone();
-                alone.insert(key.clone(), v.clone());
-                if let Err(e) = T::deserialize(toml::Value::Table(alone)) {
-                    return Err(key_err(
-                        format!("{name}.{key}"),
-                        e.to_string().trim().replace('\n', " "),
-                    ));
+            let fails = |t: toml::Table| T::deserialize(toml::Value::Table(t)).err();
+            let (path, err) =
+                fault(&defaults, &table, &mut Vec::new(), &fails).unwrap_or((Vec::new(), whole));
+            let key = std::iter::once(name.to_string())
+                .chain(path)
+                .collect::<Vec<_>>()
+                .join(".");
+            Err(key_err(key, explain(&err.to_string())))
+        }
+    }
+}
+
+/// The innermost key of `given` (a table at `path` inside the defaults `root`) that fails
+/// alone on top of the defaults, and its error.
+fn fault<E>(
+    root: &toml::Table,
+    given: &toml::Table,
+    path: &mut Vec<String>,
+    fails: &impl Fn(toml::Table) -> Option<E>,
+) -> Option<(Vec<String>, E)> {
+    for (key, v) in given {
+        path.push(key.clone());
+        let mut alone = root.clone();
+        set_at(&mut alone, path, v.clone());
+        if let Some(e) = fails(alone) {
+            // A nested table: the fault is deeper when one of its own keys fails alone.
+            if let toml::Value::Table(inner) = v {
+                if get_at(root, path).is_some_and(toml::Value::is_table) {
+                    if let Some(deeper) = fault(root, inner, path, fails) {
+                        return Some(deeper);
+                    }
                 }
             }
-            Err(key_err(
-                name.to_string(),
-                whole.to_string().trim().replace('\n', " "),
-            ))
+            return Some((path.clone(), e));
         }
+        path.pop();
+    }
+    None
+}
+
+fn get_at<'a>(t: &'a toml::Table, path: &[String]) -> Option<&'a toml::Value> {
+    let (last, parents) = path.split_last()?;
+    let mut cur = t;
+    for p in parents {
+        cur = cur.get(p)?.as_table()?;
+    }
+    cur.get(last)
+}
+
+/// Puts `v` at `path` in `t`, replacing what is there (the parents exist in the defaults;
+/// a missing parent is made).
+fn set_at(t: &mut toml::Table, path: &[String], v: toml::Value) {
+    let Some((last, parents)) = path.split_last() else {
+        return;
+    };
+    let mut cur = t;
+    for p in parents {
+        let entry = cur
+            .entry(p.clone())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        let toml::Value::Table(next) = entry else {
+            return;
+        };
+        cur = next;
+    }
+    cur.insert(last.clone(), v);
+}
+
+/// A serde error on one line, with "did you mean" for an unknown key: serde names the key
+/// given and the ones expected (`unknown field `durations_s`, expected one of `mode`, ...`).
+fn explain(serde_msg: &str) -> String {
+    let msg = serde_msg.trim().replace('\n', " ");
+    let ticked = |s: &str| -> Vec<String> {
+        s.split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect()
+    };
+    let Some(rest) = msg.strip_prefix("unknown field ") else {
+        return msg;
+    };
+    let names = ticked(rest);
+    let Some((given, expected)) = names.split_first() else {
+        return msg;
+    };
+    match expected
+        .iter()
+        .map(|k| (edit_distance(given, k), k))
+        .min_by_key(|(d, _)| *d)
+    {
+        Some((d, k)) if d <= given.len().max(k.len()) / 2 => {
+            format!("{msg}; did you mean `{k}`?")
+        }
+        _ => msg,
+    }
+}
+
+/// Levenshtein distance of two keys (short ASCII words: the quadratic row is fine).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (row[j + 1] + 1)
+                .min(row[j] + 1)
+                .min(diag + usize::from(ca != *cb));
+            diag = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Inner {
+        gyro_max_rad_s: f64,
+    }
+
+    #[derive(Debug, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Outer {
+        duration_s: f64,
+        limits: Inner,
+    }
+
+    fn err(text: &str) -> String {
+        let t: toml::Table = toml::from_str(text).unwrap();
+        section::<Outer>(
+            Path::new("x.toml"),
+            "fsw",
+            Some(toml::Value::Table(t)),
+            &BTreeSet::new(),
+        )
+        .unwrap_err()
+        .to_string()
+    }
+
+    #[test]
+    fn a_nested_key_is_named_by_its_full_dotted_path() {
+        let e = err("[limits]\ngyro_max_rad_s = \"fast\"\n");
+        assert!(e.contains("`fsw.limits.gyro_max_rad_s`"), "{e}");
+        let e = err("[limits]\ngyro_max = 1.0\n");
+        assert!(e.contains("`fsw.limits.gyro_max`"), "{e}");
+        assert!(e.contains("did you mean `gyro_max_rad_s`?"), "{e}");
+    }
+
+    #[test]
+    fn an_unknown_key_gets_the_nearest_known_one_and_nonsense_gets_none() {
+        let e = err("durations_s = 1.0\n");
+        assert!(
+            e.contains("`fsw.durations_s`") && e.contains("did you mean `duration_s`?"),
+            "{e}"
+        );
+        let e = err("zzzzzzzzzzzzzzzz = 1.0\n");
+        assert!(
+            e.contains("unknown field") && !e.contains("did you mean"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn edit_distance_counts_single_edits() {
+        assert_eq!(edit_distance("duration_s", "duration_s"), 0);
+        assert_eq!(edit_distance("duraton_s", "duration_s"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
     }
 }

@@ -28,7 +28,7 @@ pub struct Stats {
     pub max_us: f64,
 }
 
-/// Nearest-rank percentiles, as tests/src/flight/percentiles.rs computes them for timing.json.
+/// Nearest-rank percentiles, as harness/src/flight/percentiles.rs computes them for timing.json.
 pub fn stats(mut samples: Vec<Duration>) -> Stats {
     assert!(!samples.is_empty(), "stats of no samples");
     samples.sort();

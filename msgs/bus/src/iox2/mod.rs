@@ -4,7 +4,7 @@
 //! on one machine never see each other's services, and [`RunPrefix::remove_files`] deletes
 //! what a run left in `/dev/shm` and under the iceoryx2 root directory.
 //!
-//! Service sizing (why these numbers, see `shared/reference/bus-notes.md`):
+//! Service sizing (why these numbers, see `docs/platform.md`):
 //! * the subscriber buffer holds [`SUBSCRIBER_BUFFER`] samples and overflow drops the
 //!   *oldest*: in lockstep at most one sample per topic is ever in flight (the plant waits for
 //!   the command before it sends the next frame), so a frame is never lost there; in real time
