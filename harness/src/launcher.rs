@@ -1,8 +1,11 @@
 //! `zulu fly`: checks the config, starts `plant` and `fsw`, supervises them, and turns their
 //! records into the run's outputs.
 
+use std::io::{BufRead, Write};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Child, ChildStderr, Command, ExitStatus, Stdio};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::config::{FswSection, LaunchConfig, Mode, Section};
@@ -16,6 +19,77 @@ pub const FSW_CONFIG_FILE: &str = "fsw_config.toml";
 /// The plant's own resolved config in the run directory (`plant --config`).
 pub const PLANT_CONFIG_FILE: &str = "plant_config.toml";
 use zulu_bus::iox2::RunPrefix;
+use zulu_bus::run_lock::{LockError, RunLock};
+
+/// The lock file `zulu fly` holds in its output directory for the whole run (with its
+/// children): a second run into the same directory is refused at once.
+pub const OUT_LOCK_FILE: &str = ".zulu_run.lock";
+
+/// A lock another run holds is a refusal (exit 2, as a refused config); any other failure
+/// to take it fails the run.
+fn lock_refusal(e: LockError) -> FlyError {
+    match e {
+        LockError::Busy { .. } => FlyError::Config(e.to_string()),
+        LockError::Io { .. } => FlyError::Flight(e.to_string()),
+    }
+}
+
+/// Copies a child's stderr to the launcher's, line by line (each in one write: the two
+/// children's lines never interleave), and keeps the child's error lines (`<name>: error:
+/// ...`, what its `main` prints on a failure): the true cause of its exit, for the report.
+/// Reading on (the pipe closes when the child is gone) also keeps a chatty child from
+/// blocking on a full pipe.
+fn forward_stderr(
+    name: &'static str,
+    pipe: ChildStderr,
+) -> std::io::Result<JoinHandle<Vec<String>>> {
+    std::thread::Builder::new()
+        .name(format!("{name}-stderr"))
+        .spawn(move || {
+            let tag = format!("{name}: error: ");
+            let mut reader = std::io::BufReader::new(pipe);
+            let mut line = Vec::new();
+            let mut errors = Vec::new();
+            loop {
+                line.clear();
+                match reader.read_until(b'\n', &mut line) {
+                    Ok(0) | Err(_) => break,
+                    Ok(_) => {}
+                }
+                let _ = std::io::stderr().lock().write_all(&line);
+                let text = String::from_utf8_lossy(&line);
+                if let Some(e) = text.trim_end().strip_prefix(tag.as_str()) {
+                    errors.push(e.to_string());
+                }
+            }
+            errors
+        })
+}
+
+/// The error lines a forwarder kept, once its child has exited. Bounded: a pipe some other
+/// process still holds open never ends the read; the lines are then left out.
+fn child_errors(forwarder: Option<JoinHandle<Vec<String>>>) -> Vec<String> {
+    let Some(h) = forwarder else {
+        return Vec::new();
+    };
+    let t0 = Instant::now();
+    while !h.is_finished() && t0.elapsed() < Duration::from_secs(2) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    if h.is_finished() {
+        h.join().unwrap_or_default()
+    } else {
+        Vec::new()
+    }
+}
+
+/// Why a child ended, with its own words when it gave any.
+fn describe_with(name: &str, s: ExitStatus, errors: &[String]) -> String {
+    match errors.first() {
+        Some(e) => format!("{}: {e}", describe(name, s)),
+        None => describe(name, s),
+    }
+}
 
 /// How `zulu fly` ended, for the exit code.
 #[derive(Debug)]
@@ -118,6 +192,9 @@ pub fn fly<F: FswSection, P: Section>(
         .unwrap_or_else(|| PathBuf::from("runs").join(stem));
     std::fs::create_dir_all(&out)
         .map_err(|e| FlyError::Flight(format!("cannot create {}: {e}", out.display())))?;
+    // Before anything in `out` is touched: a run flying into it now keeps its files.
+    let _out_lock =
+        RunLock::acquire(&out.join(OUT_LOCK_FILE), "output directory").map_err(lock_refusal)?;
     for stale in [
         "flight.csv",
         "summary.json",
@@ -155,6 +232,20 @@ pub fn fly<F: FswSection, P: Section>(
     } else {
         RunPrefix::new(&cfg.run.prefix).map_err(FlyError::Config)?
     };
+    // The shared memory of runs that died without removing it (a SIGKILLed launcher), then
+    // this run's own prefix lock: a fixed `run.prefix` another live run uses is refused.
+    let cleaned = RunPrefix::remove_stale_runs();
+    if !cleaned.is_empty() {
+        eprintln!(
+            "zulu: removed the iceoryx2 files of {} dead run(s): {}",
+            cleaned.len(),
+            cleaned.join(", ")
+        );
+    }
+    let prefix_lock = prefix.lock().map_err(lock_refusal)?;
+    // The children hold both locks too (inherited descriptors), so a lock outlives a
+    // SIGKILLed launcher until its children are gone as well.
+    let inherited = [_out_lock.raw_fd(), prefix_lock.raw_fd()];
     for note in crate::config::pacing_notes(&cfg.run, &cfg.ros2) {
         eprintln!("{note}");
     }
@@ -163,8 +254,21 @@ pub fn fly<F: FswSection, P: Section>(
     let epoch_ns =
         monotonic_ns() + 500_000_000 + zulu_runtime::monitor_start_delay_ns(&cfg.run, &cfg.ros2);
     let spawn = |bin: &Path, config: &Path| {
-        Command::new(bin)
-            .arg("--config")
+        let mut cmd = Command::new(bin);
+        // SAFETY: between fork and exec only fcntl(2), async-signal-safe, on descriptors
+        // this process owns (the two locks, open for the whole run).
+        unsafe {
+            cmd.pre_exec(move || {
+                for fd in inherited {
+                    let flags = libc::fcntl(fd, libc::F_GETFD);
+                    if flags < 0 || libc::fcntl(fd, libc::F_SETFD, flags & !libc::FD_CLOEXEC) < 0 {
+                        return Err(std::io::Error::last_os_error());
+                    }
+                }
+                Ok(())
+            })
+        };
+        cmd.arg("--config")
             .arg(config)
             .arg("--out")
             .arg(&out)
@@ -173,11 +277,21 @@ pub fn fly<F: FswSection, P: Section>(
             .arg("--epoch-ns")
             .arg(epoch_ns.to_string())
             .stdin(Stdio::null())
+            // The children die with the launcher (`zulu_runtime::start_process`).
+            .env(
+                zulu_runtime::LAUNCHER_PID_ENV,
+                std::process::id().to_string(),
+            )
+            .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| FlyError::Flight(format!("cannot start {}: {e}", bin.display())))
     };
     let t0 = Instant::now();
     let mut fsw = spawn(&fsw_bin, &fsw_config)?;
+    let fsw_stderr = fsw
+        .stderr
+        .take()
+        .and_then(|p| forward_stderr("fsw", p).ok());
     let mut plant = match spawn(&plant_bin, &plant_config) {
         Ok(p) => p,
         Err(e) => {
@@ -186,6 +300,10 @@ pub fn fly<F: FswSection, P: Section>(
             return Err(e);
         }
     };
+    let plant_stderr = plant
+        .stderr
+        .take()
+        .and_then(|p| forward_stderr("plant", p).ok());
     std::fs::write(
         out.join("pids.json"),
         format!("{{\"plant\": {}, \"fsw\": {}}}\n", plant.id(), fsw.id()),
@@ -259,13 +377,15 @@ pub fn fly<F: FswSection, P: Section>(
     }
     let wall_time_s = t0.elapsed().as_secs_f64();
     prefix.remove_files();
+    drop(prefix_lock);
     let (plant_st, fsw_st) = (plant_st.unwrap(), fsw_st.unwrap());
+    let (plant_errors, fsw_errors) = (child_errors(plant_stderr), child_errors(fsw_stderr));
     let mut problems = Vec::new();
     if !plant_st.success() {
-        problems.push(describe("plant", plant_st));
+        problems.push(describe_with("plant", plant_st, &plant_errors));
     }
     if !fsw_st.success() {
-        problems.push(describe("fsw", fsw_st));
+        problems.push(describe_with("fsw", fsw_st, &fsw_errors));
     }
     if interrupted {
         problems.push("interrupted by Ctrl-C".into());
@@ -410,9 +530,24 @@ pub fn fly<F: FswSection, P: Section>(
         Err(e) => problems.push(format!("run outputs: {e}")),
     }
     if !problems.is_empty() {
+        // The time the flight reached: the records' last row, or later where a process says
+        // so (the FSW's last frame: a SIGKILLed plant's records end up to a flush period
+        // before its last frame; the plant's own end time when it wrote its stats).
+        let reached_t_s = [
+            plant_stats.as_ref().map(|s| s.end_time_s),
+            fsw_stats.as_ref().map(|s| s.last_frame_t_s),
+        ]
+        .into_iter()
+        .flatten()
+        .fold(facts.final_t_s, f64::max);
+        let records_end = if reached_t_s > facts.final_t_s + 0.5 * cfg.frame_dt_s() {
+            format!("records end at t = {:.2} s, ", facts.final_t_s)
+        } else {
+            String::new()
+        };
         return Err(FlyError::Flight(format!(
-            "zulu: flight failed at t = {:.2} s (alt {:.0} ft, phase {}): {}. Outputs in {}",
-            facts.final_t_s,
+            "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}): {}. Outputs in {}",
+            reached_t_s,
             facts.final_alt_ft,
             facts.final_phase,
             problems.join("; "),

@@ -43,7 +43,9 @@ pub use ros2_side::{
     monitor_start_delay_ns, ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side,
     SideStats, SIDE_IDLE_SLEEP,
 };
-pub use signals::{install_stop_handler, stop_requested};
+pub use signals::{
+    die_with_parent, install_stop_handler, stop_cause, stop_requested, StopCause, LAUNCHER_PID_ENV,
+};
 pub use tap::Tap;
 
 /// The command line `zulu fly` gives each process.
@@ -61,6 +63,25 @@ pub struct ProcArgs {
     /// CLOCK_MONOTONIC time of frame 0 in real-time mode (ns); 0: now + 200 ms.
     #[arg(long, default_value_t = 0)]
     pub epoch_ns: u64,
+}
+
+/// A process's first steps in `main`: SIGINT/SIGTERM (and a recorder failure) stop the
+/// loop, and the launcher's death sends SIGTERM ([`die_with_parent`], with the pid `zulu fly`
+/// gives in [`LAUNCHER_PID_ENV`]). Returns an error if the launcher is already gone: the
+/// process must not fly unsupervised.
+pub fn start_process() -> Result<(), String> {
+    install_stop_handler();
+    let launcher = std::env::var(LAUNCHER_PID_ENV)
+        .ok()
+        .and_then(|v| v.trim().parse::<i32>().ok());
+    if die_with_parent(launcher) {
+        Ok(())
+    } else {
+        Err(format!(
+            "the launcher (pid {}) is gone already: not flying unsupervised",
+            launcher.map_or_else(|| "?".into(), |p| p.to_string())
+        ))
+    }
 }
 
 /// Busy-waits until `poll` returns `Some`, a stop is requested or `deadline_ns` passes. The

@@ -43,6 +43,9 @@ pub struct FswStats {
     /// Ground-command records the recorder could not take (real time only).
     pub ground_records_dropped: u64,
     pub max_cycle_time_ns: u64,
+    /// The stamp of the last frame the FSW stepped (s): how far the plant got, even when
+    /// the plant's own records end earlier (a killed plant).
+    pub last_frame_t_s: f64,
     pub end_reason: String,
     pub rt: RtStatus,
 }

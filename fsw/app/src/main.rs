@@ -12,9 +12,7 @@ use zulu_fsw_app::{
 };
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 use zulu_runtime::config::{Mode, ProcessConfig, ProcessTables, Transport};
-use zulu_runtime::{
-    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
-};
+use zulu_runtime::{ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side};
 
 /// The flight-software library as the process's flight computer.
 struct Fsw(FlightSoftware);
@@ -113,7 +111,10 @@ fn fly<N: BusNode>(
 
 fn main() -> ExitCode {
     let args = ProcArgs::parse();
-    install_stop_handler();
+    if let Err(e) = zulu_runtime::start_process() {
+        zulu_runtime::say(&format!("fsw: error: {e}"));
+        return ExitCode::FAILURE;
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

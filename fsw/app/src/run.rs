@@ -383,6 +383,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         k = next_k;
     };
     stats.end_reason = end_reason;
+    stats.last_frame_t_s = last_stamp.as_secs_f64();
     stats.peer_timeouts = watch.timeouts;
     stats.peer_recoveries = watch.recoveries;
     stats.records_dropped = rec.dropped();
@@ -399,12 +400,25 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     stats.ground_records_dropped = fc.ground_records_dropped();
     stats.publish_failures = published.failures;
     log.finish();
-    rec.finish().map_err(|e| format!("fsw: record: {e}"))?;
-    health_rec
-        .finish()
-        .map_err(|e| format!("fsw: health record: {e}"))?;
+    rec.finish().map_err(|e| {
+        format!(
+            "fsw: record: {e} (flight stopped at t = {:.2} s)",
+            last_stamp.as_secs_f64()
+        )
+    })?;
+    health_rec.finish().map_err(|e| {
+        format!(
+            "fsw: health record: {e} (flight stopped at t = {:.2} s)",
+            last_stamp.as_secs_f64()
+        )
+    })?;
     if let Some(t) = timing_rec {
-        t.finish().map_err(|e| format!("fsw: timing record: {e}"))?;
+        t.finish().map_err(|e| {
+            format!(
+                "fsw: timing record: {e} (flight stopped at t = {:.2} s)",
+                last_stamp.as_secs_f64()
+            )
+        })?;
     }
     write_stats(out, FSW_STATS_FILE, &stats).map_err(|e| format!("fsw: {e}"))?;
     Ok(stats)

@@ -12,6 +12,7 @@ pub mod iox2;
 mod message;
 #[cfg(feature = "ros2")]
 pub mod ros2;
+pub mod run_lock;
 mod topic;
 
 pub use message::BusMessage;

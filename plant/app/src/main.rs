@@ -10,9 +10,7 @@ use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
 use zulu_plant::{Plant, PlantConfig};
 use zulu_plant_app::{run_plant_tapped, PlantModel, PlantStats};
 use zulu_runtime::config::{Mode, ProcessConfig, Transport};
-use zulu_runtime::{
-    install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
-};
+use zulu_runtime::{ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side};
 use zulu_vehicle::VehicleData;
 
 /// The 6-DOF library as the process's plant model.
@@ -86,7 +84,10 @@ fn fly<N: BusNode>(
 
 fn main() -> ExitCode {
     let args = ProcArgs::parse();
-    install_stop_handler();
+    if let Err(e) = zulu_runtime::start_process() {
+        zulu_runtime::say(&format!("plant: error: {e}"));
+        return ExitCode::FAILURE;
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

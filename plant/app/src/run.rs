@@ -355,18 +355,31 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     });
 
     log.finish();
-    truth_rec
-        .finish()
-        .map_err(|e| format!("plant: truth record: {e}"))?;
-    sensor_rec
-        .finish()
-        .map_err(|e| format!("plant: sensor record: {e}"))?;
-    health_rec
-        .finish()
-        .map_err(|e| format!("plant: health record: {e}"))?;
+    truth_rec.finish().map_err(|e| {
+        format!(
+            "plant: truth record: {e} (flight stopped at t = {:.2} s)",
+            stats.end_time_s
+        )
+    })?;
+    sensor_rec.finish().map_err(|e| {
+        format!(
+            "plant: sensor record: {e} (flight stopped at t = {:.2} s)",
+            stats.end_time_s
+        )
+    })?;
+    health_rec.finish().map_err(|e| {
+        format!(
+            "plant: health record: {e} (flight stopped at t = {:.2} s)",
+            stats.end_time_s
+        )
+    })?;
     if let Some(t) = timing_rec {
-        t.finish()
-            .map_err(|e| format!("plant: timing record: {e}"))?;
+        t.finish().map_err(|e| {
+            format!(
+                "plant: timing record: {e} (flight stopped at t = {:.2} s)",
+                stats.end_time_s
+            )
+        })?;
     }
     write_stats(out, PLANT_STATS_FILE, &stats).map_err(|e| format!("plant: {e}"))?;
     Ok(stats)
