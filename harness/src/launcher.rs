@@ -193,8 +193,11 @@ pub fn fly<F: FswSection, P: Section>(
     std::fs::create_dir_all(&out)
         .map_err(|e| FlyError::Flight(format!("cannot create {}: {e}", out.display())))?;
     // Before anything in `out` is touched: a run flying into it now keeps its files.
-    let _out_lock =
-        RunLock::acquire(&out.join(OUT_LOCK_FILE), "output directory").map_err(lock_refusal)?;
+    let _out_lock = RunLock::acquire(
+        &out.join(OUT_LOCK_FILE),
+        &format!("output directory {}", out.display()),
+    )
+    .map_err(lock_refusal)?;
     for stale in [
         "flight.csv",
         "summary.json",

@@ -424,7 +424,7 @@ fn a_second_run_into_a_busy_out_or_prefix_is_refused_at_once() {
             &prefix_set,
         ],
     );
-    first.wait_line(Duration::from_secs(60), |l| progress_t(l));
+    first.wait_line(Duration::from_secs(60), progress_t);
     let refused = |out: &Path, sets: &[&str]| {
         let mut g = Flight::start("nominal_iox2.toml", out, sets);
         let st = g.wait(Duration::from_secs(30));
@@ -463,4 +463,38 @@ fn a_second_run_into_a_busy_out_or_prefix_is_refused_at_once() {
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// A process whose launcher is gone before it could ask for the parent-death signal (the
+/// race `die_with_parent` checks: its parent is not the pid the launcher gave) refuses to
+/// fly, at once, saying why.
+#[test]
+fn a_process_started_after_its_launcher_died_refuses_to_fly() {
+    let out = out_dir("orphan");
+    std::fs::create_dir_all(&out).unwrap();
+    for bin in ["plant", "fsw"] {
+        let o = Command::new(common::workspace_binary(bin))
+            .args([
+                "--config",
+                "/nonexistent.toml",
+                "--prefix",
+                "zulu_orphan_test_",
+            ])
+            .arg("--out")
+            .arg(&out)
+            // Not this process (the real parent): as if the launcher had died and the
+            // process been reparented before it started.
+            .env(zulu_runtime::LAUNCHER_PID_ENV, "1")
+            .output()
+            .expect("run the process");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{bin}: {err}");
+        assert!(
+            err.contains(&format!(
+                "{bin}: error: the launcher (pid 1) is gone already"
+            )),
+            "{bin}: {err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }

@@ -16,9 +16,9 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
     /// Another live process holds it.
-    #[error("{what} {} is in use by another run ({}): wait for it to end or choose another", .path.display(), holder_text(*.holder))]
+    #[error("{what} is in use by another run ({}, lock {}): wait for it to end or choose another", holder_text(*.holder), .path.display())]
     Busy {
-        what: &'static str,
+        what: String,
         path: PathBuf,
         holder: Option<u32>,
     },
@@ -42,9 +42,9 @@ pub struct RunLock {
 
 impl RunLock {
     /// Takes the lock at `path` (created if missing) without waiting: `Busy` if a live
-    /// process holds it. `what` names the resource in the error ("output directory").
+    /// process holds it. `what` names the resource in the error ("output directory runs/x").
     /// Writes this process's pid into the file for the error of the next one.
-    pub fn acquire(path: &Path, what: &'static str) -> Result<Self, LockError> {
+    pub fn acquire(path: &Path, what: &str) -> Result<Self, LockError> {
         let io = |source| LockError::Io {
             path: path.to_path_buf(),
             source,
@@ -63,7 +63,7 @@ impl RunLock {
                 let mut text = String::new();
                 let _ = file.read_to_string(&mut text);
                 return Err(LockError::Busy {
-                    what,
+                    what: what.to_string(),
                     path: path.to_path_buf(),
                     holder: text.trim().parse().ok(),
                 });

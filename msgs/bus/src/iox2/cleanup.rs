@@ -89,7 +89,10 @@ impl RunPrefix {
             source,
         };
         std::fs::create_dir_all(LOCK_DIR).map_err(io)?;
-        crate::run_lock::RunLock::acquire(&Self::lock_path(&self.0), "iceoryx2 prefix")
+        crate::run_lock::RunLock::acquire(
+            &Self::lock_path(&self.0),
+            &format!("iceoryx2 prefix {}", self.0),
+        )
     }
 
     fn lock_path(prefix: &str) -> PathBuf {
