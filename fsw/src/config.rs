@@ -179,11 +179,13 @@ impl FswConfig {
                 allowed: "1/rate_hz..=10.0",
             });
         }
+        // One range for the planned maneuver and the ground's heading command.
+        let hmax = crate::ground_command::HEADING_CHANGE_MAX_DEG;
         range(
             "heading_change_deg",
             self.heading_change_deg,
-            -10.0,
-            10.0,
+            -hmax,
+            hmax,
             "-10.0..=10.0",
         )?;
         range(

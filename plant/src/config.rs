@@ -200,6 +200,20 @@ fn check(key: impl Into<String>, value: f64, min: f64, max: f64) -> Result<(), C
     }
 }
 
+/// Smallest `substep_s` (s): see [`PlantConfig::validate`].
+pub const MIN_SUBSTEP_S: f64 = 1e-4;
+/// Most RK4 substeps in one frame (the plant refuses a frame length / substep beyond it):
+/// 1 s frames at [`MIN_SUBSTEP_S`] would be 10,000; the fastest allowed frame rate at the
+/// floor is 200 (50 Hz).
+pub const MAX_SUBSTEPS_PER_FRAME: u32 = 1000;
+/// Most `wind.gusts` entries.
+pub const MAX_GUSTS: usize = 64;
+/// Largest sum of the peaks of the gusts blowing at once, per NED axis (ft/s): one gust's
+/// own range.
+pub const MAX_GUST_SUM_FT_S: f64 = 300.0;
+/// Most `wind.shear.profile` points.
+pub const MAX_SHEAR_POINTS: usize = 1000;
+
 impl PlantConfig {
     /// Checks every key against its allowed range; the error names the first bad key.
     ///
@@ -211,14 +225,25 @@ impl PlantConfig {
     /// assert_eq!(e.key, "dispersions.thrust_scale[2]");
     /// ```
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if !(self.substep_s > 0.0 && self.substep_s <= 0.01) {
+        // Floor: 0.1 ms is 20x finer than the 5 ms the convergence table shows converged, and
+        // 100 substeps per 10 ms frame; below it a run only burns time (1e-300 s would be
+        // ~1e298 substeps a frame: a run that never ends).
+        if !(self.substep_s >= MIN_SUBSTEP_S && self.substep_s <= 0.01) {
             return Err(ConfigError {
                 key: "substep_s".into(),
                 value: self.substep_s.to_string(),
-                allowed: "(0, 0.01] s".into(),
+                allowed: format!("[{MIN_SUBSTEP_S}, 0.01] s"),
             });
         }
         let w = &self.wind;
+        // The profile is searched on every substep: a bounded length keeps that bounded.
+        if w.shear.profile.len() > MAX_SHEAR_POINTS {
+            return Err(ConfigError {
+                key: "wind.shear.profile".into(),
+                value: format!("{} points", w.shear.profile.len()),
+                allowed: format!("at most {MAX_SHEAR_POINTS} points"),
+            });
+        }
         let mut last_alt = f64::NEG_INFINITY;
         for (i, p) in w.shear.profile.iter().enumerate() {
             check(format!("wind.shear.profile[{i}][0]"), p[0], -5_000.0, 3.3e6)?;
@@ -254,6 +279,15 @@ impl PlantConfig {
             20_000.0,
             500_000.0,
         )?;
+        // Every gust is evaluated on every substep, and gusts add: a bounded count, and a
+        // bounded sum of the peaks that blow at once (below).
+        if w.gusts.len() > MAX_GUSTS {
+            return Err(ConfigError {
+                key: "wind.gusts".into(),
+                value: format!("{} gusts", w.gusts.len()),
+                allowed: format!("at most {MAX_GUSTS} gusts"),
+            });
+        }
         for (i, g) in w.gusts.iter().enumerate() {
             check(format!("wind.gusts[{i}].start_s"), g.start_s, 0.0, 1.0e5)?;
             if !(g.duration_s > 0.0 && g.duration_s <= 100.0) {
@@ -270,6 +304,29 @@ impl PlantConfig {
                     -300.0,
                     300.0,
                 )?;
+            }
+        }
+        // Overlapping gusts add: the wind of those blowing at once stays within one gust's
+        // range. The sum is largest at the start of one of them (an interval's sum of the
+        // pulses' peaks is a bound of the sum of their values).
+        for (i, g) in w.gusts.iter().enumerate() {
+            let t = g.start_s;
+            for k in 0..3 {
+                let sum: f64 = w
+                    .gusts
+                    .iter()
+                    .filter(|h| h.start_s <= t && t < h.start_s + h.duration_s)
+                    .map(|h| h.peak_ned_ft_s[k].abs())
+                    .sum();
+                if sum > MAX_GUST_SUM_FT_S {
+                    return Err(ConfigError {
+                        key: format!("wind.gusts[{i}].peak_ned_ft_s[{k}]"),
+                        value: format!("{sum} ft/s summed over the gusts blowing at {t} s"),
+                        allowed: format!(
+                            "overlapping gusts sum to at most {MAX_GUST_SUM_FT_S} ft/s per axis"
+                        ),
+                    });
+                }
             }
         }
         let d = &self.dispersions;
@@ -378,6 +435,39 @@ mod tests {
             peak_ned_ft_s: [0.0; 3],
         });
         assert_eq!(c.validate().unwrap_err().key, "wind.gusts[0].duration_s");
+        // In range each, nonsense together: too many, or too much wind at once.
+        let mut many = PlantConfig::default();
+        many.wind.gusts = vec![
+            GustConfig {
+                start_s: 10.0,
+                duration_s: 1.0,
+                peak_ned_ft_s: [0.0, 10.0, 0.0],
+            };
+            20_000
+        ];
+        let e = many.validate().unwrap_err();
+        assert_eq!(e.key, "wind.gusts", "{e}");
+        many.wind.gusts.truncate(MAX_GUSTS);
+        let e = many.validate().unwrap_err();
+        assert_eq!(e.key, "wind.gusts[0].peak_ned_ft_s[1]", "{e}");
+        many.wind.gusts.truncate(30);
+        assert!(many.validate().is_ok());
+        for (i, g) in many.wind.gusts.iter_mut().enumerate() {
+            g.start_s = 10.0 + i as f64;
+            g.peak_ned_ft_s = [300.0, -300.0, 300.0];
+        }
+        assert!(many.validate().is_ok(), "gusts one after the other");
+        let mut fine = PlantConfig {
+            substep_s: 1e-300,
+            ..PlantConfig::default()
+        };
+        assert_eq!(fine.validate().unwrap_err().key, "substep_s");
+        fine.substep_s = MIN_SUBSTEP_S;
+        assert!(fine.validate().is_ok());
+        fine.wind.shear.profile = (0..=MAX_SHEAR_POINTS)
+            .map(|i| [i as f64, 0.0, 0.0])
+            .collect();
+        assert_eq!(fine.validate().unwrap_err().key, "wind.shear.profile");
         c.wind.gusts[0].duration_s = 2.0;
         c.wind.shear.profile = vec![[0.0, 0.0, 0.0], [0.0, 1.0, 1.0]];
         assert_eq!(c.validate().unwrap_err().key, "wind.shear.profile[1][0]");

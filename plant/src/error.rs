@@ -31,6 +31,9 @@ pub enum PlantError {
     /// The FSW frame period is not usable.
     #[error("frame period {0} s is outside (0, 1] s")]
     FrameDt(f64),
+    /// The frame would take more RK4 substeps than a frame may (`frame / substep_s`).
+    #[error("a frame of {substeps} substeps is more than the {max} allowed: raise substep_s or the frame rate")]
+    Substeps { substeps: f64, max: u32 },
     /// The integration produced a non-finite state (the step was not applied).
     #[error("the state became non-finite at t = {t_s} s ({what})")]
     NonFiniteState { t_s: f64, what: &'static str },

@@ -205,7 +205,15 @@ impl Plant {
             return Err(PlantError::FrameDt(frame_dt_s));
         }
         let model = Model::new(vehicle, config)?;
-        let substeps = (frame_dt_s / model.config.substep_s - 1e-9).ceil().max(1.0) as u32;
+        let n = (frame_dt_s / model.config.substep_s - 1e-9).ceil().max(1.0);
+        // Bounded work per frame, whatever the frame and substep lengths.
+        if n > crate::config::MAX_SUBSTEPS_PER_FRAME as f64 {
+            return Err(PlantError::Substeps {
+                substeps: n,
+                max: crate::config::MAX_SUBSTEPS_PER_FRAME,
+            });
+        }
+        let substeps = n as u32;
         let state = initial_state(&model);
         Ok(Plant {
             model,
@@ -256,10 +264,17 @@ impl Plant {
         (self.substeps, self.frame_dt_s / self.substeps as f64)
     }
 
+    /// Whether [`Plant::step_frame`] would take `cmd` now: the very check it makes first (the
+    /// engines' travel in the flying configuration, RCS within -1..1, all finite), for a
+    /// process that must refuse a command before acting on it, never after.
+    pub fn check_command(&self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
+        validate_command(&self.model, self.state.stage, cmd)
+    }
+
     /// Advances one FSW frame under `cmd`. A non-finite or out-of-range command, or a step
     /// that would make the state non-finite, is an `Err` and leaves the state untouched.
     pub fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
-        validate_command(&self.model, self.state.stage, cmd)?;
+        self.check_command(cmd)?;
         let next = step_frame_pure(
             &self.model,
             &self.state,

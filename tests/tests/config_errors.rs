@@ -365,3 +365,84 @@ fn ground_commands_are_off_by_default_and_can_be_enabled() {
     assert!(set.ros2.ground_commands);
     assert_eq!(set.fsw.ground_command_max_age_s, 30.0);
 }
+
+/// A `--set` value is one TOML value on one line: text after a newline (or after the value)
+/// is refused, naming the argument, never added as more keys or dropped.
+#[test]
+fn set_values_are_one_toml_value() {
+    let text = std::fs::read_to_string(configs_dir().join("nominal_iox2.toml")).unwrap();
+    for bad in [
+        "run.duration_s=20\nfoo",
+        "run.duration_s=20\nfoo = 1",
+        "run.duration_s=20\n[plant]\nsubstep_s = 1e-300",
+        "run.duration_s=20\r",
+        "run.duration_s=20 x = 1",
+        "run.prefix=a b",
+    ] {
+        let e = refuse(&text, &[bad]);
+        has(&e, &["--set run."]);
+        assert!(
+            e.contains("one TOML value") || e.contains("one line"),
+            "{bad:?}: {e}"
+        );
+    }
+    // What was accepted still is: numbers, bare words, quoted strings, booleans, arrays.
+    let ok = [
+        "run.duration_s=20",
+        "run.mode=realtime",
+        "run.prefix='zulu_x'",
+        "ros2.monitor=true",
+        "plant.dispersions.thrust_scale=[1.0, 1.0, 1.1]",
+    ];
+    let sets: Vec<String> = ok.iter().map(|s| s.to_string()).collect();
+    ZuluConfig::parse(&text, Path::new("ok.toml"), &sets).unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// A huge `--set` argument is refused and echoed bounded: its head, an ellipsis, its length.
+#[test]
+fn huge_set_arguments_are_echoed_bounded() {
+    let text = std::fs::read_to_string(configs_dir().join("nominal_iox2.toml")).unwrap();
+    let mb = 1 << 20;
+    for arg in [
+        format!("run.prefix={}", "x".repeat(mb)),
+        format!("run.{}=1", "k".repeat(mb)),
+        format!("run.prefix='{}'", "é".repeat(mb / 2)),
+    ] {
+        let e = refuse(&text, &[arg.as_str()]);
+        assert!(e.len() < 600, "{} bytes echoed", e.len());
+        has(&e, &["...", &format!("({} bytes)", arg.len())]);
+    }
+}
+
+/// Keys each in range whose values hang or make nonsense together or at the edge.
+#[test]
+fn ranges_that_hang_or_make_nonsense_are_refused() {
+    let text = std::fs::read_to_string(configs_dir().join("nominal_iox2.toml")).unwrap();
+    has(
+        &refuse(&text, &["plant.substep_s=1e-300"]),
+        &["substep_s", "[0.0001, 0.01] s"],
+    );
+    has(
+        &refuse(
+            &text,
+            &[
+                "run.peer_timeout_frames=1000",
+                "run.lockstep_frame_timeout_ms=60000",
+            ],
+        ),
+        &["run.peer_timeout_frames", "120 s"],
+    );
+    let gust = "{ start_s = 10.0, duration_s = 5.0, peak_ned_ft_s = [0.0, 20.0, 0.0] }";
+    let many = vec![gust; 20_000].join(", ");
+    has(
+        &refuse(&text, &[&format!("plant.wind.gusts=[{many}]")]),
+        &["VALUE is", "bytes long"],
+    );
+    let file = format!("{text}\n{}", "[[plant.wind.gusts]]\nstart_s = 10.0\nduration_s = 5.0\npeak_ned_ft_s = [0.0, 20.0, 0.0]\n".repeat(20_000));
+    has(&refuse(&file, &[]), &["wind.gusts", "at most 64 gusts"]);
+    let file = format!("{text}\n{}", "[[plant.wind.gusts]]\nstart_s = 10.0\nduration_s = 5.0\npeak_ned_ft_s = [0.0, 20.0, 0.0]\n".repeat(20));
+    has(
+        &refuse(&file, &[]),
+        &["wind.gusts[0].peak_ned_ft_s[1]", "overlapping gusts"],
+    );
+}

@@ -143,25 +143,67 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
     }
 }
 
-/// Applies `KEY=VALUE` (VALUE in TOML syntax; a bare word is a string); returns KEY.
+/// The longest `--set` key (bytes): the deepest key of a launch config is far shorter.
+const MAX_SET_KEY_BYTES: usize = 128;
+/// The longest `--set` value (bytes): the longest a config holds is a path or a prefix.
+const MAX_SET_VALUE_BYTES: usize = 4096;
+
+/// Applies `KEY=VALUE` (VALUE one TOML value on one line; a bare word is a string); returns
+/// KEY. Refused, naming the argument (echoed bounded: `bounded_echo`): no `=`, a key that is
+/// not TABLE.KEY, a key or value too long, a newline or other control character (a TOML
+/// value is one line; the text after a newline would be read as more keys, or dropped), or
+/// text after the value.
 fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> {
     let set_err = |reason: &str| ConfigError::Set {
-        arg: arg.to_string(),
+        arg: zulu_runtime::config::bounded_echo(arg),
         reason: reason.to_string(),
     };
+    if let Some(c) = arg.chars().find(|c| c.is_control() && *c != '\t') {
+        return Err(set_err(&format!(
+            "VALUE must be one TOML value on one line: found the control character {c:?}"
+        )));
+    }
     let (key, raw) = arg
         .split_once('=')
         .ok_or_else(|| set_err("expected KEY=VALUE"))?;
     let key = key.trim();
+    if key.len() > MAX_SET_KEY_BYTES {
+        return Err(set_err(&format!(
+            "KEY is {} bytes long; the longest allowed is {MAX_SET_KEY_BYTES}",
+            key.len()
+        )));
+    }
+    if raw.len() > MAX_SET_VALUE_BYTES {
+        return Err(set_err(&format!(
+            "VALUE is {} bytes long; the longest allowed is {MAX_SET_VALUE_BYTES}",
+            raw.len()
+        )));
+    }
     let parts: Vec<&str> = key.split('.').collect();
     if parts.len() < 2 || parts.iter().any(|p| p.is_empty()) {
         return Err(set_err("KEY must be TABLE.KEY, e.g. run.duration_s"));
     }
+    // One value and nothing else: `v = <raw>` must parse to the single key `v` (text after
+    // the value, as `20 x = 1`, is refused rather than added or dropped).
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-        Ok(mut t) => t
+        Ok(mut t) if t.len() == 1 => t
             .remove("v")
-            .unwrap_or(toml::Value::String(raw.to_string())),
-        Err(_) => toml::Value::String(raw.trim().to_string()),
+            .ok_or_else(|| set_err("VALUE is not a TOML value"))?,
+        Ok(_) => return Err(set_err("VALUE must be one TOML value")),
+        Err(_) => {
+            let word = raw.trim();
+            // A bare word is a string (`run.transport=ros2`); anything TOML-like is not.
+            let bare = !word.is_empty()
+                && word
+                    .chars()
+                    .all(|c| c.is_alphanumeric() || "_-./:+@".contains(c));
+            if !bare {
+                return Err(set_err(
+                    "VALUE is not one TOML value (quote a string: KEY='text')",
+                ));
+            }
+            toml::Value::String(word.to_string())
+        }
     };
     let mut cur = table;
     for part in &parts[..parts.len() - 1] {

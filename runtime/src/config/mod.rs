@@ -61,6 +61,29 @@ pub enum ConfigError {
     Set { arg: String, reason: String },
 }
 
+/// The longest piece of user input an error message echoes (bytes); longer input is cut at a
+/// character boundary and marked with an ellipsis and its full length, so a 1 MB `--set`
+/// value or key cannot flood the terminal.
+pub const MAX_ECHO_BYTES: usize = 120;
+
+/// `text` as an error message may echo it: whole up to [`MAX_ECHO_BYTES`], else its head,
+/// an ellipsis and its length (`aaaa... (1048576 bytes)`).
+pub fn bounded_echo(text: &str) -> String {
+    bounded_to(text, MAX_ECHO_BYTES)
+}
+
+/// As [`bounded_echo`], up to `max` bytes.
+pub fn bounded_to(text: &str, max: usize) -> String {
+    if text.len() <= max {
+        return text.to_string();
+    }
+    let mut cut = max;
+    while !text.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!("{}... ({} bytes)", &text[..cut], text.len())
+}
+
 /// `[process]`: what the launcher derives for a process from the whole launch config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -29,6 +29,10 @@ pub enum Mode {
 pub const LOCKSTEP_SPEEDUP_MIN: f64 = 0.01;
 pub const LOCKSTEP_SPEEDUP_MAX: f64 = 100_000.0;
 
+/// Longest silence before a lockstep peer is declared lost (s): `run.peer_timeout_frames` x
+/// `run.lockstep_frame_timeout_ms`.
+pub const MAX_PEER_LOSS_S: f64 = 120.0;
+
 /// `[run]`: what to fly and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -102,6 +106,22 @@ impl RunConfig {
             60_000.0,
             "ms",
         )?;
+        // Each key in range, the two together can still mean a launcher that waits for hours
+        // before it stops a silent peer (1000 frames of 60 s): the time to declare a lockstep
+        // peer lost stays within MAX_PEER_LOSS_S.
+        let loss_s = self.peer_timeout_frames as f64 * self.lockstep_frame_timeout_ms * 1e-3;
+        if loss_s > MAX_PEER_LOSS_S {
+            return Err(CheckError::new(
+                "run.peer_timeout_frames",
+                &format!(
+                    "{} (x run.lockstep_frame_timeout_ms {} = {loss_s} s)",
+                    self.peer_timeout_frames, self.lockstep_frame_timeout_ms
+                ),
+                &format!(
+                    "peer_timeout_frames x lockstep_frame_timeout_ms at most {MAX_PEER_LOSS_S} s"
+                ),
+            ));
+        }
         // run.lockstep_speedup_max: checked by ProcessTables::check, against the frame length.
         in_range(
             "run.health_period_frames",
