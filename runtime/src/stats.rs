@@ -42,6 +42,10 @@ pub struct FswStats {
     pub health_records_dropped: u64,
     /// Ground-command records the recorder could not take (real time only).
     pub ground_records_dropped: u64,
+    /// Samples the ROS 2 monitor could not take (its queue was full).
+    pub monitor_dropped: u64,
+    /// What the process's ROS 2 side lost (written by the process after the side stopped).
+    pub side: SideCounts,
     pub max_cycle_time_ns: u64,
     pub end_reason: String,
     pub rt: RtStatus,
@@ -66,6 +70,9 @@ pub struct PlantStats {
     /// Lockstep: answers equal to the command last taken (the FSW answers a frame the
     /// watchdog offered again with the command it already sent): passed over.
     pub answers_repeated: u64,
+    /// Commands taken (they passed every check) that the model's step still refused: the
+    /// frame was integrated with the last command it took instead.
+    pub step_refusals: u64,
     /// Lockstep at `run.lockstep_speedup_max`: the wall-clock period of a paced frame (ns;
     /// 0: unpaced), and the times the flight fell so far behind its pace that the schedule
     /// restarted instead of catching up in a burst.
@@ -80,7 +87,21 @@ pub struct PlantStats {
     pub health_records_dropped: u64,
     /// Truth samples the ROS 2 monitor could not take (its queue was full).
     pub monitor_dropped: u64,
+    /// What the process's ROS 2 side lost (written by the process after the side stopped).
+    pub side: SideCounts,
     pub rt: RtStatus,
+}
+
+/// The losses of a process's ROS 2 side thread (zero without one).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SideCounts {
+    /// Monitoring samples the DDS publishers refused (full reliable window).
+    pub outlet_refused: u64,
+    /// Inbound samples (ground commands) dropped because the loop's inbox was full.
+    pub inbound_dropped: u64,
+    /// DDS receive errors on the inbound subscriptions.
+    pub inbound_errors: u64,
 }
 
 /// Rejected commands by cause.

@@ -513,3 +513,70 @@ fn hang_guard(test: &'static str, secs: u64) -> std::sync::Arc<std::sync::atomic
     });
     done
 }
+
+/// A command that passed every check but that the model's step still refuses does not end
+/// the process: counted (`step_refusals`), the frame flown with the last command the model
+/// took, the flight goes on to its end.
+#[test]
+fn a_command_the_step_refuses_is_counted_and_held_not_fatal() {
+    struct Picky {
+        toy: ToyPlant,
+        refused: Vec<u64>,
+    }
+    impl PlantModel for Picky {
+        fn time_s(&self) -> f64 {
+            self.toy.time_s()
+        }
+        fn sensors(&self) -> SensorFrame {
+            self.toy.sensors()
+        }
+        fn truth(&self) -> PlantTruth {
+            self.toy.truth()
+        }
+        // No limits of its own at the check (`refuses` keeps its default)...
+        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+            // ...yet the step refuses the answers to frames 30 and 31.
+            if (30..=31).contains(&cmd.seq) {
+                self.refused.push(cmd.seq);
+                return Err(format!("frame {} refused", cmd.seq));
+            }
+            self.toy.step_frame(cmd)
+        }
+    }
+    let prefix = RunPrefix::unique();
+    let out = out_dir("step_refused");
+    let lc = loop_config(100);
+    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
+    let fsw = std::thread::spawn(move || {
+        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
+        let mut fc = EchoFsw {
+            tlm: FswTelemetry::default(),
+            faults_at: None,
+            lost: 0,
+        };
+        run_fsw(&mut node, &mut fc, &lc2, &o2).unwrap()
+    });
+    let mut node = Iox2Node::open(&prefix, "plant").unwrap();
+    let mut plant = Picky {
+        toy: ToyPlant {
+            k: 0,
+            dt: 0.01,
+            alt_ft: 1000.0,
+            vel_ft_s: 0.0,
+        },
+        refused: Vec::new(),
+    };
+    let ps = run_plant(&mut node, &mut plant, &lc, &out).expect("the plant flies on");
+    let fs = fsw.join().unwrap();
+    drop(node);
+    prefix.remove_files();
+    assert_eq!(
+        plant.refused,
+        [30, 31],
+        "each refused once, then the held command"
+    );
+    assert_eq!(ps.step_refusals, 2);
+    assert_eq!(ps.frames, 100, "every frame integrated");
+    assert_eq!(fs.frames_stepped, 100);
+    assert!(ps.end_reason.contains("duration"), "{}", ps.end_reason);
+}

@@ -11,7 +11,9 @@
 //! real time the last command is held, as actuator hardware would; in lockstep the plant
 //! keeps waiting for the answer (integrating without it would make the flight depend on
 //! wall-clock stalls) and offers the frame again, so a restarted FSW is picked up.
-//! Commands that fail [`command_check::check_command`] are rejected and counted by cause.
+//! Commands that fail [`command_check::check_command`] or the model's own limits
+//! ([`PlantModel::refuses`], the check its step makes) are rejected and counted by cause.
+//! A frame is never integrated below ground: the flight ends there, named.
 
 pub mod command_check;
 mod run;
@@ -32,6 +34,47 @@ pub trait PlantModel {
     fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
         (self.sensors(), self.truth())
     }
-    /// Integrates one frame with `cmd` applied.
+    /// The model's own limits on `cmd` now: the very check its [`PlantModel::step_frame`]
+    /// makes first, so that a command the process takes is never refused by the step. The
+    /// process calls it after [`command_check::check_command`]; default: no limits beyond
+    /// that check.
+    fn refuses(&self, cmd: &ActuatorCommand) -> Option<command_check::Rejection> {
+        let _ = cmd;
+        None
+    }
+    /// Integrates one frame with `cmd` applied. An `Err` leaves the model as it was: the
+    /// process counts it (`PlantStats::step_refusals`) and integrates the frame with the
+    /// last command the model took instead.
     fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String>;
+}
+
+/// The 6-DOF library (`zulu_plant::Plant`) as the process's plant model: its own command
+/// check ([`zulu_plant::Plant::check_command`], the one its step makes) is
+/// [`PlantModel::refuses`].
+pub struct SixDof(pub zulu_plant::Plant);
+
+impl PlantModel for SixDof {
+    fn time_s(&self) -> f64 {
+        self.0.time_s()
+    }
+    fn sensors(&self) -> SensorFrame {
+        self.0.sensors()
+    }
+    fn truth(&self) -> PlantTruth {
+        self.0.truth()
+    }
+    fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
+        self.0.sensors_and_truth()
+    }
+    fn refuses(&self, cmd: &ActuatorCommand) -> Option<command_check::Rejection> {
+        use zulu_plant::PlantError;
+        match self.0.check_command(cmd) {
+            Ok(()) => None,
+            Err(PlantError::NonFiniteCommand { .. }) => Some(command_check::Rejection::NonFinite),
+            Err(_) => Some(command_check::Rejection::OutOfRange),
+        }
+    }
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        self.0.step_frame(cmd).map_err(|e| e.to_string())
+    }
 }

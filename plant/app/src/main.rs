@@ -6,35 +6,13 @@ use clap::Parser;
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
-use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
 use zulu_plant::{Plant, PlantConfig};
-use zulu_plant_app::{run_plant_tapped, PlantModel, PlantStats};
+use zulu_plant_app::{run_plant_tapped, PlantStats, SixDof};
 use zulu_runtime::config::{Mode, ProcessConfig, Transport};
 use zulu_runtime::{
     install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
 };
 use zulu_vehicle::VehicleData;
-
-/// The 6-DOF library as the process's plant model.
-struct SixDof(Plant);
-
-impl PlantModel for SixDof {
-    fn time_s(&self) -> f64 {
-        self.0.time_s()
-    }
-    fn sensors(&self) -> SensorFrame {
-        self.0.sensors()
-    }
-    fn truth(&self) -> PlantTruth {
-        self.0.truth()
-    }
-    fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
-        self.0.sensors_and_truth()
-    }
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
-        self.0.step_frame(cmd).map_err(|e| e.to_string())
-    }
-}
 
 fn run(args: &ProcArgs) -> Result<(), String> {
     let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)
@@ -80,8 +58,19 @@ fn fly<N: BusNode>(
 ) -> Result<PlantStats, String> {
     side.start()?;
     let flown = run_plant_tapped(node, model, lc, &args.out, side.tap());
-    side.stop();
-    flown
+    let side_stats = side.stop();
+    let mut stats = flown?;
+    if let Some(side) = &side_stats {
+        stats.side = side.counts();
+    }
+    zulu_runtime::record_side_counts(
+        &args.out,
+        zulu_runtime::stats::PLANT_STATS_FILE,
+        side_stats.as_ref(),
+        |s: &mut PlantStats, c| s.side = c,
+    )
+    .map_err(|e| format!("plant: {e}"))?;
+    Ok(stats)
 }
 
 fn main() -> ExitCode {

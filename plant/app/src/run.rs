@@ -113,6 +113,8 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut health = HealthReporter::new(NodeId::Plant, lc.health_period_frames);
     let mut watch = PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, monotonic_ns());
     let mut last_cmd = ActuatorCommand::default();
+    // The last command the model integrated (the held one when a step refuses).
+    let mut last_stepped = ActuatorCommand::default();
     let mut last_accepted: Option<u64> = None;
     let mut last_taken: Option<ActuatorCommand> = None;
     let mut next_progress_s = 0.0;
@@ -127,7 +129,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         }
         // After the release sleep (none unpaced), so a stop during it sends no frame.
         if stop_requested() {
-            break "stopped by signal".to_string();
+            break zulu_runtime::stop_reason();
         }
         let (frame, truth) = model.sensors_and_truth();
         ep.sensors.publish(&frame).map_err(bus)?;
@@ -175,7 +177,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                     stats.answers_repeated += 1;
                     continue;
                 }
-                match check_command(&cmd, frame.seq, frame.stamp, last_accepted) {
+                let verdict = check_command(&cmd, frame.seq, frame.stamp, last_accepted)
+                    .and_then(|()| model.refuses(&cmd).map_or(Ok(()), Err));
+                match verdict {
                     Ok(()) => return Some(cmd),
                     Err(Rejection::OutOfOrder)
                         if lc.mode == Mode::Realtime && cmd.seq < frame.seq =>
@@ -257,7 +261,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 stats.commands_accepted += 1;
                 c
             }
-            None if stop_requested() => break "stopped by signal".to_string(),
+            None if stop_requested() => break zulu_runtime::stop_reason(),
             None => {
                 stats.held_frames += 1;
                 if lc.mode == Mode::Realtime {
@@ -298,9 +302,27 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             }
         }
 
-        model
-            .step_frame(&cmd)
-            .map_err(|e| format!("plant: frame {k}: {e}"))?;
+        // Never integrated below ground: the frame is answered and recorded, the flight ends.
+        if truth.alt_ft < 0.0 {
+            break format!("below ground (alt {:.0} ft, ground impact)", truth.alt_ft);
+        }
+        // The command passed the model's own check (`refuses`), so the step refuses it only
+        // if the model changed its mind (or the state would stop being finite): counted, and
+        // the frame flown with the command the model last took, as a held command.
+        if let Err(e) = model.step_frame(&cmd) {
+            stats.step_refusals += 1;
+            if stats.step_refusals == 1 {
+                log.say(format!(
+                    "plant: frame {k}: the model refused the command ({e}): holding the last one it took"
+                ));
+            }
+            last_cmd = last_stepped;
+            model
+                .step_frame(&last_stepped)
+                .map_err(|e| format!("plant: frame {k}: even the held command: {e}"))?;
+        } else {
+            last_stepped = cmd;
+        }
         stats.frames += 1;
         k += 1;
         if cmd.cutoff && stats.insertion_time_s.is_none() {
