@@ -270,10 +270,24 @@ fn figures() -> Vec<Figure> {
     ]
 }
 
+/// Largest magnitude an axis reaches: a value beyond it (a diverged flight) is drawn at the
+/// edge. Far beyond any quantity of `flight.csv`, and far from `f64::MAX`, where the span of
+/// an axis overflows to infinity and the tick search never ends.
+const AXIS_LIMIT: f64 = 1e30;
+
+/// `v` held inside the axes ([`AXIS_LIMIT`]).
+fn on_axis(v: f64) -> f64 {
+    v.clamp(-AXIS_LIMIT, AXIS_LIMIT)
+}
+
+/// The axis range for data from `lo` to `hi`, with a margin: (-1, 1) without data (`lo >
+/// hi`: no finite point), a band around a constant, never a span that is not finite or too
+/// small for the ticks to step through.
 fn pad(lo: f64, hi: f64) -> (f64, f64) {
-    if !(lo.is_finite() && hi.is_finite()) {
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
         return (-1.0, 1.0);
     }
+    let (lo, hi) = (on_axis(lo), on_axis(hi));
     let span = hi - lo;
     if span <= 1e-12 * lo.abs().max(1.0) {
         let d = lo.abs().max(1.0) * 0.05;
@@ -309,6 +323,7 @@ fn draw(table: &FlightTable, fig: &Figure, path: &Path) -> Result<(), String> {
                 .filter(|&i| i < n)
                 .map(|i| (xs[i], ys[i] * l.scale))
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(|(x, y)| (on_axis(x), on_axis(y)))
                 .collect();
             for &(x, y) in &pts {
                 (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
@@ -352,4 +367,90 @@ pub fn write_plots(table: &FlightTable, out_dir: &Path) -> Result<Vec<String>, S
 /// The file names [`write_plots`] produces, in figure order (3.21 ... 3.31).
 pub fn plot_files() -> Vec<&'static str> {
     figures().iter().map(|f| f.file).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(rows: &[Vec<f64>]) -> FlightTable {
+        let names = crate::flight::merge::FLIGHT_COLUMNS;
+        let mut text = names.join(",");
+        text.push('\n');
+        for r in rows {
+            let cells: Vec<String> = names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| {
+                    if *n == "phase" {
+                        "stage1".to_string()
+                    } else {
+                        format!("{:?}", r[i % r.len()])
+                    }
+                })
+                .collect();
+            text.push_str(&cells.join(","));
+            text.push('\n');
+        }
+        FlightTable::parse(&text).unwrap()
+    }
+
+    /// Each degenerate table draws every figure (none hangs: the suite's time is the bound).
+    #[test]
+    fn degenerate_data_draws_every_figure() {
+        let dir =
+            std::env::temp_dir().join(format!("zulu_plots_degenerate_{}", std::process::id()));
+        let cases: Vec<(&str, Vec<Vec<f64>>)> = vec![
+            ("no rows", vec![]),
+            ("one row", vec![vec![1.0]]),
+            ("all NaN", vec![vec![f64::NAN]; 3]),
+            ("constant", vec![vec![7.0]; 50]),
+            ("constant huge", vec![vec![1e300]; 5]),
+            (
+                "f64 extremes",
+                vec![vec![f64::MAX], vec![f64::MIN], vec![0.0]],
+            ),
+            (
+                "infinities",
+                vec![vec![f64::INFINITY], vec![f64::NEG_INFINITY], vec![1.0]],
+            ),
+            (
+                "tiny span at a huge value",
+                vec![vec![1e16], vec![1e16 + 2.0]],
+            ),
+        ];
+        for (what, rows) in cases {
+            let t = table(&rows);
+            let out = dir.join(what.replace(' ', "_"));
+            let files = write_plots(&t, &out).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_eq!(files.len(), plot_files().len(), "{what}");
+            for f in files {
+                assert!(out.join(&f).is_file(), "{what}: {f}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn axis_ranges_are_finite_and_ordered() {
+        for (lo, hi) in [
+            (f64::MAX, f64::MIN),
+            (f64::MIN, f64::MAX),
+            (f64::NAN, 1.0),
+            (5.0, 5.0),
+            (0.0, 0.0),
+            (-1e300, 1e300),
+            (1e16, 1e16 + 2.0),
+        ] {
+            let (a, b) = pad(lo, hi);
+            assert!(
+                a.is_finite() && b.is_finite() && a < b,
+                "{lo} {hi}: {a} {b}"
+            );
+            assert!(
+                (b - a).is_finite() && (b - a) > 1e-9 * a.abs().max(b.abs()),
+                "{lo} {hi}"
+            );
+        }
+    }
 }
