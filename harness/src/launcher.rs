@@ -87,13 +87,145 @@ pub fn git_commit() -> String {
     }
 }
 
-fn describe(name: &str, s: ExitStatus) -> String {
+/// How a child ended, in words: its exit status, or the signal that killed it, named.
+pub fn describe(name: &str, s: ExitStatus) -> String {
     use std::os::unix::process::ExitStatusExt;
     match (s.code(), s.signal()) {
         (Some(c), _) => format!("{name} exited with status {c}"),
-        (None, Some(sig)) => format!("{name} was killed by signal {sig}"),
+        (None, Some(sig)) => format!(
+            "{name} was killed by {} (signal {sig})",
+            zulu_runtime::signal_name(sig)
+        ),
         _ => format!("{name} ended ({s})"),
     }
+}
+
+/// Why the flight ended, the first cause that applies: the launcher interrupted (which
+/// signal), a process that failed or was killed (its status or signal), else what the plant
+/// says ended it (duration reached, orbit insertion, below ground, ...) and the FSW's own
+/// reason when it is not the plant's end; `unknown` only without any stats.
+pub fn end_reason(
+    interrupted_by: Option<libc::c_int>,
+    plant: (ExitStatus, Option<&PlantStats>),
+    fsw: (ExitStatus, Option<&FswStats>),
+) -> String {
+    if let Some(sig) = interrupted_by {
+        return format!("zulu interrupted by {}", zulu_runtime::signal_name(sig));
+    }
+    let mut why = Vec::new();
+    if !plant.0.success() {
+        why.push(describe("plant", plant.0));
+    }
+    if !fsw.0.success() {
+        why.push(describe("fsw", fsw.0));
+    }
+    if let Some(p) = plant.1 {
+        why.push(format!("plant: {}", p.end_reason));
+    }
+    if let Some(f) = fsw.1 {
+        if f.safe_mode_entries > 0 {
+            why.push(format!(
+                "fsw: plant lost ({} peer-loss safe-mode entries)",
+                f.safe_mode_entries
+            ));
+        }
+        if f.end_reason != FSW_PLANT_FINISHED {
+            why.push(format!("fsw: {}", f.end_reason));
+        }
+    }
+    if why.is_empty() {
+        "unknown (no process stats)".into()
+    } else {
+        why.join("; ")
+    }
+}
+
+/// The FSW's end reason when the plant ended the flight (fsw/app/src/run.rs).
+const FSW_PLANT_FINISHED: &str = "plant finished the flight";
+
+/// Every counter of the stats files and records that is a loss (a sample, record or
+/// command that did not get where it was going) or a rejection (a message refused by a
+/// check), by `process.counter`: all of them, zero or not, so a reader never has to guess
+/// whether one was looked at.
+pub fn loss_counters(
+    plant: Option<&PlantStats>,
+    fsw: Option<&FswStats>,
+    facts: &crate::flight::merge::FlightFacts,
+) -> (serde_json::Value, serde_json::Value) {
+    use serde_json::{json, Map, Value};
+    let mut losses = Map::new();
+    let mut rejections = Map::new();
+    if let Some(p) = plant {
+        for (k, v) in [
+            ("held_frames", p.held_frames),
+            ("late_commands", p.late_commands),
+            ("deadline_misses", p.deadline_misses),
+            ("truth_records_dropped", p.truth_records_dropped),
+            ("sensor_records_dropped", p.sensor_records_dropped),
+            ("health_records_dropped", p.health_records_dropped),
+            ("monitor_dropped", p.monitor_dropped),
+            ("side_outlet_refused", p.side.outlet_refused),
+            ("side_inbound_dropped", p.side.inbound_dropped),
+            ("side_inbound_errors", p.side.inbound_errors),
+        ] {
+            losses.insert(format!("plant.{k}"), json!(v));
+        }
+        let r = &p.rejected;
+        for (k, v) in [
+            ("non_finite", r.non_finite),
+            ("out_of_range", r.out_of_range),
+            ("duplicate", r.duplicate),
+            ("out_of_order", r.out_of_order),
+            ("stale", r.stale),
+        ] {
+            rejections.insert(format!("plant.commands_{k}"), json!(v));
+        }
+        rejections.insert("plant.step_refusals".into(), json!(p.step_refusals));
+    }
+    if let Some(f) = fsw {
+        for (k, v) in [
+            ("frames_skipped", f.frames_skipped),
+            ("missed_releases", f.missed_releases),
+            ("deadline_misses", f.deadline_misses),
+            ("publish_failures", f.publish_failures),
+            ("records_dropped", f.records_dropped),
+            ("health_records_dropped", f.health_records_dropped),
+            ("ground_records_dropped", f.ground_records_dropped),
+            ("monitor_dropped", f.monitor_dropped),
+            ("side_outlet_refused", f.side.outlet_refused),
+            ("side_inbound_dropped", f.side.inbound_dropped),
+            ("side_inbound_errors", f.side.inbound_errors),
+        ] {
+            losses.insert(format!("fsw.{k}"), json!(v));
+        }
+    }
+    for (k, v) in &facts.fsw_rejections {
+        rejections.insert(format!("fsw.{k}"), json!(v));
+    }
+    rejections.insert(
+        "fsw.foreign_frames_answered".into(),
+        json!(facts.mismatches.foreign_frames_answered),
+    );
+    (Value::Object(losses), Value::Object(rejections))
+}
+
+/// The non-zero counters of a summary's `losses` and `rejections`, for the final line
+/// (`None` when all are zero).
+pub fn losses_text(summary: &serde_json::Value) -> Option<String> {
+    let mut parts = Vec::new();
+    for key in ["losses", "rejections"] {
+        let Some(m) = summary[key].as_object() else {
+            continue;
+        };
+        let nonzero: Vec<String> = m
+            .iter()
+            .filter_map(|(k, v)| v.as_u64().filter(|&n| n > 0).map(|n| format!("{k} {n}")))
+            .collect();
+        if !nonzero.is_empty() {
+            parts.push(format!("{key}: {}", nonzero.join(", ")));
+        }
+    }
+    (!parts.is_empty()).then(|| parts.join("; "))
 }
 
 fn signal(child: &Child, sig: libc::c_int) {
@@ -227,7 +359,10 @@ pub fn fly<F: FswSection, P: Section>(
         if stop_requested() && !terminated {
             interrupted = true;
             terminated = true;
-            eprintln!("zulu: interrupted, stopping plant and fsw");
+            eprintln!(
+                "zulu: {} received, stopping plant and fsw",
+                zulu_runtime::stop_signal().map_or("stop signal".into(), zulu_runtime::signal_name)
+            );
             [&plant, &fsw].iter().for_each(|c| signal(c, libc::SIGTERM));
         }
         if (plant_st.is_some() || fsw_st.is_some()) && first_end.is_none() {
@@ -267,8 +402,10 @@ pub fn fly<F: FswSection, P: Section>(
     if !fsw_st.success() {
         problems.push(describe("fsw", fsw_st));
     }
-    if interrupted {
-        problems.push("interrupted by Ctrl-C".into());
+    // The signal that stopped zulu, named (SIGINT is Ctrl-C; SIGTERM, SIGHUP are not).
+    let interrupted_by = interrupted.then(|| zulu_runtime::stop_signal().unwrap_or(libc::SIGINT));
+    if let Some(sig) = interrupted_by {
+        problems.push(format!("interrupted by {}", zulu_runtime::signal_name(sig)));
     }
 
     // Typed: a missing or malformed stats file fails the run, named (never a silent zero).
@@ -278,6 +415,11 @@ pub fn fly<F: FswSection, P: Section>(
     let fsw_stats = read_stats::<FswStats>(&out, FSW_STATS_FILE)
         .map_err(|e| problems.push(format!("fsw: {e}")))
         .ok();
+    let ending = end_reason(
+        interrupted_by,
+        (plant_st, plant_stats.as_ref()),
+        (fsw_st, fsw_stats.as_ref()),
+    );
     let stats_json = |s: Option<serde_json::Value>| s.unwrap_or(serde_json::Value::Null);
     let plant_json = stats_json(
         plant_stats
@@ -324,6 +466,7 @@ pub fn fly<F: FswSection, P: Section>(
             problems.push(format!("no flight record: {e}"));
             let summary = serde_json::json!({
                 "completed": false,
+                "end_reason": ending,
                 "error": problems.join("; "),
                 "run": {"plant": plant_json, "fsw": fsw_json, "wall_time_s": wall_time_s},
                 "config": serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null),
@@ -334,12 +477,21 @@ pub fn fly<F: FswSection, P: Section>(
                 serde_json::to_string_pretty(&summary).unwrap_or_default(),
             );
             return Err(FlyError::Flight(format!(
-                "zulu: flight failed: {}. Outputs in {}",
+                "zulu: flight failed ({ending}): {}. Outputs in {}",
                 problems.join("; "),
                 out.display()
             )));
         }
     };
+    // Records that do not pair up by seq fail the run, named (the merge never truncates).
+    problems.extend(facts.mismatches.problems(cfg.run.mode == Mode::Lockstep));
+    // A vehicle that ended below ground has not flown: the plant stopped it there.
+    if facts.final_alt_ft < 0.0 {
+        problems.push(format!(
+            "the vehicle ended below ground (alt {:.0} ft at t = {:.2} s)",
+            facts.final_alt_ft, facts.final_t_s
+        ));
+    }
     // A safe mode the ground commanded (and held) is an order carried out, not a fault.
     // Without the FSW's stats the run has failed already (above); the cycles still count.
     let safe_entries = fsw_stats.as_ref().map_or(0, |s| s.safe_mode_entries);
@@ -395,7 +547,11 @@ pub fn fly<F: FswSection, P: Section>(
     }
     let completed = facts.insertion.is_some() && problems.is_empty();
     let config_json = serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null);
-    let summary = summary_json(&facts, completed, config_json, &git_commit(), extra);
+    let mut summary = summary_json(&facts, completed, config_json, &git_commit(), extra);
+    summary["end_reason"] = serde_json::json!(ending);
+    let (losses, rejections) = loss_counters(plant_stats.as_ref(), fsw_stats.as_ref(), &facts);
+    summary["losses"] = losses;
+    summary["rejections"] = rejections;
     std::fs::write(
         out.join("summary.json"),
         serde_json::to_string_pretty(&summary).unwrap_or_default(),
@@ -410,8 +566,9 @@ pub fn fly<F: FswSection, P: Section>(
         Err(e) => problems.push(format!("run outputs: {e}")),
     }
     if !problems.is_empty() {
+        let losses = losses_text(&summary).map_or(String::new(), |l| format!(" [{l}]"));
         return Err(FlyError::Flight(format!(
-            "zulu: flight failed at t = {:.2} s (alt {:.0} ft, phase {}): {}. Outputs in {}",
+            "zulu: flight failed at t = {:.2} s (alt {:.0} ft, phase {}; ended: {ending}): {}{losses}. Outputs in {}",
             facts.final_t_s,
             facts.final_alt_ft,
             facts.final_phase,

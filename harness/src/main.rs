@@ -53,9 +53,15 @@ fn main() -> ExitCode {
                         );
                     } else {
                         eprintln!(
-                            "zulu: flight ended at t = {:.2} s without orbit insertion (run.duration_s)",
-                            s["final_t_s"].as_f64().unwrap_or(f64::NAN)
+                            "zulu: flight ended at t = {:.2} s without orbit insertion ({})",
+                            s["final_t_s"].as_f64().unwrap_or(f64::NAN),
+                            s["end_reason"]
+                                .as_str()
+                                .unwrap_or("end reason not recorded")
                         );
+                    }
+                    if let Some(l) = zulu_harness::launcher::losses_text(s) {
+                        eprintln!("zulu: {l}");
                     }
                     eprintln!(
                         "zulu: wall time {:.3} s ({}x real time); outputs in {}",

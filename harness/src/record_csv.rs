@@ -159,6 +159,10 @@ fn rows_to_csv<T: RecordRow>(
     }
     let mut line = String::with_capacity(4096);
     let mut table_rows = Vec::with_capacity(if keep_table { rows.len() } else { 0 });
+    // The sequence numbers exactly, from their text cells (integers, as `write_row` writes
+    // them), beside the `f64`s `row_values` gives.
+    let seq_cols = crate::table::seq_columns(&names);
+    let mut seqs: Vec<Vec<u64>> = vec![Vec::new(); if keep_table { seq_cols.len() } else { 0 }];
     for r in &rows {
         line.clear();
         zulu_runtime::record_row::write_row(r, &mut line)
@@ -168,6 +172,13 @@ fn rows_to_csv<T: RecordRow>(
             zulu_runtime::record_row::row_values(r, &mut values)
                 .map_err(|e| format!("{}: {e}", bin.display()))?;
             table_rows.push(values);
+            for (k, &c) in seq_cols.iter().enumerate() {
+                let cell = line.split(',').nth(c).unwrap_or("");
+                let v = cell
+                    .parse::<u64>()
+                    .map_err(|e| format!("{}: `{}` = {cell:?}: {e}", bin.display(), names[c]))?;
+                seqs[k].push(v);
+            }
         }
         if let Some(x) = readable {
             line.push(',');
@@ -178,7 +189,10 @@ fn rows_to_csv<T: RecordRow>(
     }
     out.flush().map_err(write_err)?;
     // No rows: an empty table, as `Table::read` of the empty CSV gives.
-    let table = keep_table.then(|| Table::from_rows(names, table_rows));
+    let table = keep_table.then(|| {
+        let seqs = seq_cols.into_iter().zip(seqs).collect();
+        Table::with_seqs(names, table_rows, seqs)
+    });
     Ok(Converted {
         file: bin.to_path_buf(),
         rows: rows.len() as u64,

@@ -7,12 +7,32 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-/// A record file read back: columns by name, one `f64` per cell.
+/// A record file read back: columns by name, one `f64` per cell; the sequence-number
+/// columns ([`is_seq_column`]) also exactly, as `u64` ([`Table::seq_col`]): an `f64` holds
+/// integers exactly only up to 2^53, and the merge matches rows by `seq`.
 #[derive(Debug, Clone, Default)]
 pub struct Table {
     pub names: Vec<String>,
     pub rows: Vec<Vec<f64>>,
     index: HashMap<String, usize>,
+    /// Column index -> that column's cells as `u64`, row for row.
+    seqs: HashMap<usize, Vec<u64>>,
+}
+
+/// Whether column `name` is a sequence number (`seq`, `telemetry.seq`, `command.seq`, ...):
+/// kept exactly as `u64` besides its `f64`.
+pub fn is_seq_column(name: &str) -> bool {
+    name == "seq" || name.ends_with(".seq")
+}
+
+/// The sequence-number columns of `names`, by index.
+pub fn seq_columns(names: &[String]) -> Vec<usize> {
+    names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| is_seq_column(n))
+        .map(|(i, _)| i)
+        .collect()
 }
 
 impl Table {
@@ -28,10 +48,24 @@ impl Table {
             return Ok(Self::default());
         };
         let names: Vec<String> = header.split(',').map(str::to_string).collect();
+        let seq_cols = seq_columns(&names);
+        let mut seqs: Vec<Vec<u64>> = vec![Vec::new(); seq_cols.len()];
         let mut rows = Vec::new();
         for (i, line) in lines.enumerate() {
             let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
             let row = row.map_err(|e| format!("{} line {}: {e}", path.display(), i + 2))?;
+            for (k, &c) in seq_cols.iter().enumerate() {
+                let cell = line.split(',').nth(c).unwrap_or("");
+                let v = cell.parse::<u64>().map_err(|e| {
+                    format!(
+                        "{} line {}: `{}` = {cell:?} is not a sequence number: {e}",
+                        path.display(),
+                        i + 2,
+                        names[c]
+                    )
+                })?;
+                seqs[k].push(v);
+            }
             if row.len() != names.len() {
                 return Err(format!(
                     "{} line {}: {} cells, header has {}",
@@ -43,18 +77,49 @@ impl Table {
             }
             rows.push(row);
         }
-        Ok(Self::from_rows(names, rows))
+        let seqs = seq_cols.into_iter().zip(seqs).collect();
+        Ok(Self::with_seqs(names, rows, seqs))
     }
 
     /// A table of `rows` under the column `names` (each row as long as `names`, as
     /// [`Self::read`] makes them).
+    /// Sequence-number columns come from the `f64` cells: exact only below 2^53; a table made
+    /// from records uses [`Self::with_seqs`].
     pub fn from_rows(names: Vec<String>, rows: Vec<Vec<f64>>) -> Self {
+        let seqs = seq_columns(&names)
+            .into_iter()
+            .map(|c| (c, rows.iter().map(|r| r[c] as u64).collect()))
+            .collect();
+        Self::with_seqs(names, rows, seqs)
+    }
+
+    /// As [`Self::from_rows`], with the sequence-number columns given exactly (column index
+    /// -> its cells, row for row, for every column [`is_seq_column`] names).
+    pub fn with_seqs(
+        names: Vec<String>,
+        rows: Vec<Vec<f64>>,
+        seqs: HashMap<usize, Vec<u64>>,
+    ) -> Self {
         let index = names
             .iter()
             .enumerate()
             .map(|(i, n)| (n.clone(), i))
             .collect();
-        Self { names, rows, index }
+        Self {
+            names,
+            rows,
+            index,
+            seqs,
+        }
+    }
+
+    /// The sequence-number column `name`, exactly, row for row.
+    pub fn seq_col(&self, name: &str) -> Result<&[u64], String> {
+        let c = self.col(name)?;
+        self.seqs
+            .get(&c)
+            .map(Vec::as_slice)
+            .ok_or_else(|| format!("record column `{name}` is not a sequence number"))
     }
 
     /// Index of column `name`.
@@ -96,6 +161,28 @@ mod tests {
             assert_eq!(row[alt].to_bits(), m.alt_ft.to_bits());
         }
         assert!(t.col("pos_eci_ft.2").is_ok());
+        assert_eq!(t.seq_col("seq").unwrap(), (0..100).collect::<Vec<u64>>());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn seq_columns_are_exact_beyond_f64_integers() {
+        let dir = std::env::temp_dir().join(format!("zulu_seq_exact_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.csv");
+        // 2^53 + 1 has no f64: as f64 it reads back as 2^53, the seq before it.
+        let big = (1u64 << 53) + 1;
+        std::fs::write(&path, format!("seq,x\n{}\n{big},2\n", "9007199254740992,1")).unwrap();
+        let t = Table::read(&path).unwrap();
+        assert_eq!(t.seq_col("seq").unwrap(), [big - 1, big]);
+        assert_eq!(
+            t.rows[0][0], t.rows[1][0],
+            "the f64 cells cannot tell them apart"
+        );
+        assert!(t.seq_col("x").is_err());
+        std::fs::write(&path, "seq,x\n-1,1\n").unwrap();
+        let e = Table::read(&path).unwrap_err();
+        assert!(e.contains("not a sequence number"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -40,10 +40,10 @@ pub use realtime::{
     current_nice, leave_realtime, make_realtime, pin_current_thread, set_lockstep_nice, RtStatus,
 };
 pub use ros2_side::{
-    monitor_start_delay_ns, ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side,
-    SideStats, SIDE_IDLE_SLEEP,
+    monitor_start_delay_ns, record_side_counts, ros2_node_config, InboundStats, Inbox, OutletStats,
+    Ros2Side, SideStats, SIDE_IDLE_SLEEP,
 };
-pub use signals::{install_stop_handler, stop_requested};
+pub use signals::{install_stop_handler, signal_name, stop_reason, stop_requested, stop_signal};
 pub use tap::Tap;
 
 /// The command line `zulu fly` gives each process.

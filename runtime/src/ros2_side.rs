@@ -209,6 +209,34 @@ pub struct SideStats {
     pub inbound: Vec<InboundStats>,
 }
 
+impl SideStats {
+    /// Its losses, for the process's stats file.
+    pub fn counts(&self) -> crate::stats::SideCounts {
+        crate::stats::SideCounts {
+            outlet_refused: self.outlets.iter().map(|o| o.refused).sum(),
+            inbound_dropped: self.inbound.iter().map(|i| i.dropped).sum(),
+            inbound_errors: self.inbound.iter().map(|i| i.errors).sum(),
+        }
+    }
+}
+
+/// Adds `side`'s losses to the stats file `name` the loop wrote into `dir` (the side stops
+/// after the loop): read, set, written again, typed.
+pub fn record_side_counts<T>(
+    dir: &std::path::Path,
+    name: &str,
+    side: Option<&SideStats>,
+    set: impl FnOnce(&mut T, crate::stats::SideCounts),
+) -> Result<(), crate::stats::StatsError>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned,
+{
+    let Some(side) = side else { return Ok(()) };
+    let mut stats: T = crate::stats::read_stats(dir, name)?;
+    set(&mut stats, side.counts());
+    crate::stats::write_stats(dir, name, &stats)
+}
+
 /// The loop's end of an inbound subscription: a bounded lock-free queue that the side thread
 /// fills from DDS. `pop` never blocks and never calls DDS.
 pub struct Inbox<M> {

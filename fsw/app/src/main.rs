@@ -107,8 +107,16 @@ fn fly<N: BusNode>(
     side.start()?;
     let flown = run_fsw_tapped(node, &mut fc, lc, &args.out, side.tap());
     let recorded = fc.finish();
-    side.stop();
-    flown.and(recorded)
+    let side_stats = side.stop();
+    let flown = flown.and(recorded)?;
+    zulu_runtime::record_side_counts(
+        &args.out,
+        zulu_runtime::stats::FSW_STATS_FILE,
+        side_stats.as_ref(),
+        |s: &mut zulu_runtime::stats::FswStats, c| s.side = c,
+    )
+    .map_err(|e| format!("fsw: {e}"))?;
+    Ok(flown)
 }
 
 fn main() -> ExitCode {

@@ -156,7 +156,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
 
     let end_reason = loop {
         if stop_requested() {
-            break "stopped by signal".to_string();
+            break zulu_runtime::stop_reason();
         }
         let release_ns = lc.fsw_release_ns(k);
         let woke_ns;
@@ -398,6 +398,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     stats.health_records_dropped = health_rec.dropped();
     stats.ground_records_dropped = fc.ground_records_dropped();
     stats.publish_failures = published.failures;
+    stats.monitor_dropped = tap.as_ref().map_or(0, |t| t.dropped());
     log.finish();
     rec.finish().map_err(|e| format!("fsw: record: {e}"))?;
     health_rec

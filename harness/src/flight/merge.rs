@@ -122,8 +122,60 @@ pub struct FlightFacts {
     pub final_t_s: f64,
     pub final_alt_ft: f64,
     pub final_phase: String,
-    /// The first FSW answer without a truth row (the plant's record ended early).
-    pub truncated_at_seq: Option<u64>,
+    /// The records that do not pair up, by side: a failed run when any (the merge still
+    /// writes every row that does pair, in order, and never stops at the first mismatch).
+    pub mismatches: Mismatches,
+    /// The FSW's rejection counters of its last record row, by name (`frames_non_finite`,
+    /// `ground_commands_stale`, ...): cumulative, so the last row holds the flight's.
+    pub fsw_rejections: Vec<(String, u64)>,
+}
+
+/// How the FSW's and the plant's records failed to pair up by `seq` (exact, `u64`).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Mismatches {
+    /// FSW answers to a frame it accepted with no `plant_truth` row of that seq (the plant's
+    /// record lost rows, or the frame was not the plant's): count and the first seq.
+    pub answers_without_truth: u64,
+    pub first_answer_without_truth: Option<u64>,
+    /// FSW answers to frames it rejected with no truth row: frames not sent by this plant
+    /// (foreign, or damaged in their seq). Rejected and counted by the FSW, so not a
+    /// mismatch of the records: the summary lists them with the rejections.
+    pub foreign_frames_answered: u64,
+    /// `plant_truth` rows with a seq already seen (the first row of it is merged).
+    pub duplicate_truth: u64,
+    pub first_duplicate_truth: Option<u64>,
+    /// Truth rows (frames the plant integrated) that no FSW answer pairs with, the last
+    /// truth row excepted (a flight stopped while its last frame was out). Lockstep answers
+    /// every frame it integrates, so there any is a mismatch; real time holds the last
+    /// command for a missed frame, and counts it (`held_frames`).
+    pub truth_without_answer: u64,
+    pub first_truth_without_answer: Option<u64>,
+}
+
+impl Mismatches {
+    /// The mismatches that fail any run, in words (`lockstep`: unanswered truth rows too).
+    pub fn problems(&self, lockstep: bool) -> Vec<String> {
+        let mut p = Vec::new();
+        if let Some(seq) = self.first_answer_without_truth {
+            p.push(format!(
+                "records do not pair up: {} FSW answer(s) to accepted frames have no plant truth row (first: seq {seq}; plant side missing)",
+                self.answers_without_truth
+            ));
+        }
+        if let Some(seq) = self.first_duplicate_truth {
+            p.push(format!(
+                "records do not pair up: {} plant truth row(s) repeat a seq (first: seq {seq}; plant side)",
+                self.duplicate_truth
+            ));
+        }
+        if let (true, Some(seq)) = (lockstep, self.first_truth_without_answer) {
+            p.push(format!(
+                "records do not pair up: {} plant truth row(s) have no FSW answer (first: seq {seq}; FSW side missing)",
+                self.truth_without_answer
+            ));
+        }
+        p
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -151,29 +203,36 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
 /// As [`merge_flight`], from the `plant_truth` and `fsw_record` tables already in memory
 /// (the conversion keeps them: `record_csv::RunTables`); writes `dir/flight.csv`.
 pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<FlightFacts, String> {
-    let tseq = truth.col("seq")?;
-    let by_seq: std::collections::HashMap<u64, usize> = truth
-        .rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (r[tseq] as u64, i))
-        .collect();
+    let mut mismatches = Mismatches::default();
+    let tseqs = truth.seq_col("seq")?;
+    let mut by_seq: std::collections::HashMap<u64, usize> =
+        std::collections::HashMap::with_capacity(tseqs.len());
+    // Rows to pair with an answer; a repeated seq's later rows are counted as repeats only.
+    let mut answered = vec![false; truth.rows.len()];
+    for (i, &seq) in tseqs.iter().enumerate() {
+        if by_seq.contains_key(&seq) {
+            // The first row of a seq is the one merged.
+            answered[i] = true;
+            mismatches.duplicate_truth += 1;
+            mismatches.first_duplicate_truth.get_or_insert(seq);
+        } else {
+            by_seq.insert(seq, i);
+        }
+    }
     let sources = |list: &[(&str, &str, bool)]| -> Result<Vec<(usize, bool)>, String> {
         list.iter()
             .map(|(_, col, deg)| truth.col(col).map(|c| (c, *deg)))
             .collect()
     };
     let (head, tail) = (sources(&TRUTH_HEAD)?, sources(&TRUTH_TAIL)?);
-    let (cseq, cphase, csafe) = (
-        fsw.col("command.seq")?,
-        fsw.col("telemetry.phase")?,
-        fsw.col("telemetry.safe_mode")?,
-    );
+    let (cphase, csafe) = (fsw.col("telemetry.phase")?, fsw.col("telemetry.safe_mode")?);
     let (calpha, cbeta) = (
         fsw.col("telemetry.alpha_est_rad")?,
         fsw.col("telemetry.beta_est_rad")?,
     );
     let ccut = fsw.col("command.cutoff")?;
+    let cseqs = fsw.seq_col("command.seq")?;
+    let caccepted = fsw.col("telemetry.frames_accepted")?;
     let cground_hold = fsw.col("telemetry.ground_safe_hold")?;
     let rejected_cols = [
         "non_finite",
@@ -199,7 +258,8 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
         final_t_s: 0.0,
         final_alt_ft: 0.0,
         final_phase: String::new(),
-        truncated_at_seq: None,
+        mismatches: Mismatches::default(),
+        fsw_rejections: Vec::new(),
     };
     let (csec, cnsec) = (truth.col("stamp.sec")?, truth.col("stamp.nanosec")?);
     let (cq, cqa) = (truth.col("qbar_psf")?, truth.col("qalpha_psf_deg")?);
@@ -214,14 +274,22 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
     let vel: Vec<usize> = (0..3)
         .map(|i| truth.col(&format!("vel_eci_ft_s.{i}")))
         .collect::<Result<_, _>>()?;
-    for frow in &fsw.rows {
-        let seq = frow[cseq] as u64;
+    let mut accepted_before = 0.0;
+    for (frow, &seq) in fsw.rows.iter().zip(cseqs) {
+        // The FSW answers every frame it takes, rejected or not; its accepted count rises
+        // on the rows of frames it accepted.
+        let accepted = frow[caccepted] > accepted_before;
+        accepted_before = frow[caccepted];
         let Some(&ti) = by_seq.get(&seq) else {
-            // Only a plant that died before its recorder flushed leaves answers to frames it
-            // has no truth for: the merged record ends there.
-            facts.truncated_at_seq = Some(seq);
-            break;
+            if accepted {
+                mismatches.answers_without_truth += 1;
+                mismatches.first_answer_without_truth.get_or_insert(seq);
+            } else {
+                mismatches.foreign_frames_answered += 1;
+            }
+            continue;
         };
+        answered[ti] = true;
         let trow = &truth.rows[ti];
         let t = trow[csec] + trow[cnsec] * 1e-9;
         let phase = FlightPhase::from_u8(frow[cphase] as u8)
@@ -273,6 +341,28 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
             .map(|c| c.as_ref().map(|&c| frow[c] as u64).unwrap_or(0))
             .sum();
     }
+    // The last truth row may be a frame the flight stopped on (sent, never answered).
+    let n = answered.len().saturating_sub(1);
+    for (i, _) in answered[..n].iter().enumerate().filter(|(_, a)| !**a) {
+        mismatches.truth_without_answer += 1;
+        mismatches
+            .first_truth_without_answer
+            .get_or_insert(tseqs[i]);
+    }
+    facts.mismatches = mismatches;
+    if let Some(last) = fsw.rows.last() {
+        for name in fsw.names.iter() {
+            let short = if let Some(c) = name.strip_prefix("telemetry.rejected_") {
+                format!("frames_{c}")
+            } else if let Some(c) = name.strip_prefix("telemetry.ground_rejected_") {
+                format!("ground_commands_{c}")
+            } else {
+                continue;
+            };
+            let c = fsw.col(name)?;
+            facts.fsw_rejections.push((short, last[c] as u64));
+        }
+    }
     std::fs::write(dir.join("flight.csv"), out)
         .map_err(|e| format!("cannot write flight.csv: {e}"))?;
     Ok(facts)
@@ -287,6 +377,7 @@ pub fn summary_json(
     extra: serde_json::Value,
 ) -> serde_json::Value {
     let ins = facts.insertion.as_ref();
+    let m = &facts.mismatches;
     json!({
         "completed": completed,
         "insertion_time_s": ins.map(|i| i.time_s),
@@ -305,7 +396,14 @@ pub fn summary_json(
         "fsw_safe_mode_cycles": facts.safe_mode_cycles,
         "fsw_ground_safe_mode_cycles": facts.ground_safe_mode_cycles,
         "flight_csv_rows": facts.rows,
-        "record_truncated_at_seq": facts.truncated_at_seq,
+        "record_mismatches": {
+            "answers_without_truth": m.answers_without_truth,
+            "first_answer_without_truth_seq": m.first_answer_without_truth,
+            "duplicate_truth": m.duplicate_truth,
+            "first_duplicate_truth_seq": m.first_duplicate_truth,
+            "truth_without_answer": m.truth_without_answer,
+            "first_truth_without_answer_seq": m.first_truth_without_answer,
+        },
         "final_t_s": facts.final_t_s,
         "final_alt_ft": facts.final_alt_ft,
         "final_phase": facts.final_phase,
@@ -318,6 +416,156 @@ pub fn summary_json(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A truth table of `seqs` and an FSW record answering `answers` (seq, accepted).
+    fn tables(seqs: &[u64], answers: &[(u64, bool)]) -> (Table, Table) {
+        let mut tnames: Vec<String> = ["seq", "stamp.sec", "stamp.nanosec"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        for (_, c, _) in TRUTH_HEAD.iter().chain(&TRUTH_TAIL) {
+            if !tnames.iter().any(|n| n == c) {
+                tnames.push(c.to_string());
+            }
+        }
+        for c in ["gamma_rad", "pos_eci_ft", "vel_eci_ft_s"] {
+            for i in 0..3 {
+                let n = if c == "gamma_rad" {
+                    c.to_string()
+                } else {
+                    format!("{c}.{i}")
+                };
+                if !tnames.contains(&n) {
+                    tnames.push(n);
+                }
+            }
+        }
+        let trows = seqs
+            .iter()
+            .map(|&s| {
+                let mut r = vec![1.0; tnames.len()];
+                r[0] = s as f64;
+                r[1] = s as f64 * 0.01;
+                r[2] = 0.0;
+                r
+            })
+            .collect();
+        let mut tseqs = std::collections::HashMap::new();
+        tseqs.insert(0, seqs.to_vec());
+        let truth = Table::with_seqs(tnames, trows, tseqs);
+        let fnames: Vec<String> = [
+            "command.seq",
+            "telemetry.phase",
+            "telemetry.safe_mode",
+            "telemetry.alpha_est_rad",
+            "telemetry.beta_est_rad",
+            "command.cutoff",
+            "telemetry.ground_safe_hold",
+            "telemetry.frames_accepted",
+            "telemetry.rejected_out_of_range",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let (mut accepted, mut rejected) = (0.0, 0.0);
+        let frows = answers
+            .iter()
+            .map(|&(s, ok)| {
+                if ok {
+                    accepted += 1.0;
+                } else {
+                    rejected += 1.0;
+                }
+                vec![s as f64, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, accepted, rejected]
+            })
+            .collect();
+        let mut fseqs = std::collections::HashMap::new();
+        fseqs.insert(0, answers.iter().map(|a| a.0).collect());
+        (truth, Table::with_seqs(fnames, frows, fseqs))
+    }
+
+    fn merge(seqs: &[u64], answers: &[(u64, bool)]) -> (FlightFacts, String) {
+        let dir = std::env::temp_dir().join(format!(
+            "zulu_merge_{}_{}",
+            std::process::id(),
+            seqs.len() * 1000 + answers.len()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (t, f) = tables(seqs, answers);
+        let facts = merge_flight_tables(&dir, &t, &f).unwrap();
+        let csv = std::fs::read_to_string(dir.join("flight.csv")).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        (facts, csv)
+    }
+
+    #[test]
+    fn records_that_pair_up_merge_whole() {
+        let all: Vec<u64> = (0..10).collect();
+        let answers: Vec<(u64, bool)> = all.iter().map(|&s| (s, true)).collect();
+        let (f, csv) = merge(&all, &answers);
+        assert_eq!(f.rows, 10);
+        assert_eq!(csv.lines().count(), 11);
+        assert_eq!(f.mismatches, Mismatches::default());
+        assert!(f.mismatches.problems(true).is_empty());
+        assert_eq!(f.fsw_rejections, vec![("frames_out_of_range".into(), 0)]);
+    }
+
+    #[test]
+    fn an_unmatched_answer_is_named_and_the_merge_goes_on() {
+        // Truth lost seq 4: the answer to it pairs with nothing; 5..9 still merge.
+        let seqs = [0, 1, 2, 3, 5, 6, 7, 8, 9];
+        let answers: Vec<(u64, bool)> = (0..10).map(|s| (s, true)).collect();
+        let (f, _) = merge(&seqs, &answers);
+        assert_eq!(f.rows, 9, "every pair merged, none dropped after the gap");
+        assert_eq!(f.mismatches.answers_without_truth, 1);
+        assert_eq!(f.mismatches.first_answer_without_truth, Some(4));
+        let p = f.mismatches.problems(false).join("; ");
+        assert!(p.contains("seq 4") && p.contains("plant side"), "{p}");
+    }
+
+    #[test]
+    fn unanswered_and_repeated_truth_and_foreign_frames_are_told_apart() {
+        // Frame 3 never answered, truth 6 twice, a foreign frame (rejected) answered.
+        let seqs = [0, 1, 2, 3, 4, 5, 6, 6, 7];
+        let answers = [
+            (0, true),
+            (1, true),
+            (2, true),
+            (1 << 60, false),
+            (4, true),
+            (5, true),
+            (6, true),
+            (7, true),
+        ];
+        let (f, _) = merge(&seqs, &answers);
+        let m = &f.mismatches;
+        assert_eq!(
+            (m.truth_without_answer, m.first_truth_without_answer),
+            (1, Some(3))
+        );
+        assert_eq!((m.duplicate_truth, m.first_duplicate_truth), (1, Some(6)));
+        assert_eq!(m.foreign_frames_answered, 1);
+        assert_eq!(m.answers_without_truth, 0);
+        let lockstep = m.problems(true).join("; ");
+        assert!(
+            lockstep.contains("seq 3") && lockstep.contains("FSW side"),
+            "{lockstep}"
+        );
+        assert!(lockstep.contains("seq 6"), "{lockstep}");
+        // Real time holds the last command for a frame it missed: not a mismatch there.
+        assert!(!m.problems(false).join("; ").contains("seq 3"));
+    }
+
+    #[test]
+    fn seqs_beyond_f64_integers_pair_exactly() {
+        let big = 1u64 << 60;
+        let seqs = [big, big + 1];
+        // As f64 both are the same number: an f64 merge would pair them wrong.
+        assert_eq!(big as f64, (big + 1) as f64);
+        let (f, _) = merge(&seqs, &[(big + 1, true), (big + 2, true)]);
+        assert_eq!(f.rows, 1);
+        assert_eq!(f.mismatches.first_answer_without_truth, Some(big + 2));
+    }
 
     #[test]
     fn row_layout_follows_the_header() {
