@@ -139,7 +139,8 @@ fn a_set_value_with_a_newline_is_refused_naming_it() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("--set run.duration_s=20"), "{err}");
     assert!(err.contains("one line"), "{err}");
-    let big = format!("run.prefix={}", "p".repeat(1 << 20));
+    // 100 kB: a single argument of the kernel is at most 128 kB (1 MB: the unit test).
+    let big = format!("run.prefix={}", "p".repeat(100_000));
     let o = fly(&config("nominal_iox2.toml"), &out, &[big.as_str()]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2));
