@@ -108,7 +108,7 @@ fn fly<N: BusNode>(
     let flown = run_fsw_tapped(node, &mut fc, lc, &args.out, side.tap());
     let recorded = fc.finish();
     let side_stats = side.stop();
-    let flown = flown.and(recorded)?;
+    flown.and(recorded)?;
     zulu_runtime::record_side_counts(
         &args.out,
         zulu_runtime::stats::FSW_STATS_FILE,
@@ -116,7 +116,7 @@ fn fly<N: BusNode>(
         |s: &mut zulu_runtime::stats::FswStats, c| s.side = c,
     )
     .map_err(|e| format!("fsw: {e}"))?;
-    Ok(flown)
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -210,13 +210,16 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
     // Rows to pair with an answer; a repeated seq's later rows are counted as repeats only.
     let mut answered = vec![false; truth.rows.len()];
     for (i, &seq) in tseqs.iter().enumerate() {
-        if by_seq.contains_key(&seq) {
-            // The first row of a seq is the one merged.
-            answered[i] = true;
-            mismatches.duplicate_truth += 1;
-            mismatches.first_duplicate_truth.get_or_insert(seq);
-        } else {
-            by_seq.insert(seq, i);
+        match by_seq.entry(seq) {
+            std::collections::hash_map::Entry::Occupied(_) => {
+                // The first row of a seq is the one merged.
+                answered[i] = true;
+                mismatches.duplicate_truth += 1;
+                mismatches.first_duplicate_truth.get_or_insert(seq);
+            }
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(i);
+            }
         }
     }
     let sources = |list: &[(&str, &str, bool)]| -> Result<Vec<(usize, bool)>, String> {

@@ -113,7 +113,7 @@ impl RunConfig {
         if loss_s > MAX_PEER_LOSS_S {
             return Err(CheckError::new(
                 "run.peer_timeout_frames",
-                &format!(
+                format!(
                     "{} (x run.lockstep_frame_timeout_ms {} = {loss_s} s)",
                     self.peer_timeout_frames, self.lockstep_frame_timeout_ms
                 ),
