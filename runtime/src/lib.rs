@@ -40,11 +40,12 @@ pub use realtime::{
     current_nice, leave_realtime, make_realtime, pin_current_thread, set_lockstep_nice, RtStatus,
 };
 pub use ros2_side::{
-    monitor_start_delay_ns, ros2_node_config, InboundStats, Inbox, OutletStats, Ros2Side,
-    SideStats, SIDE_IDLE_SLEEP,
+    monitor_start_delay_ns, record_side_counts, ros2_node_config, InboundStats, Inbox, OutletStats,
+    Ros2Side, SideStats, SIDE_IDLE_SLEEP,
 };
 pub use signals::{
-    die_with_parent, install_stop_handler, stop_cause, stop_requested, StopCause, LAUNCHER_PID_ENV,
+    die_with_parent, install_stop_handler, signal_name, stop_cause, stop_reason, stop_requested,
+    stop_signal, StopCause, LAUNCHER_PID_ENV,
 };
 pub use tap::Tap;
 

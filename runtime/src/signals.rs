@@ -1,9 +1,10 @@
-//! SIGINT/SIGTERM as a flag the loops poll: a process stops between two frames, flushes its
-//! records and leaves the bus cleanly. A recorder whose writer died (a full disk, a panic)
-//! raises the same flag in a process that armed it, so the flight ends within a frame and
-//! the sink's `finish` reports the cause; [`stop_cause`] tells the two apart.
+//! SIGINT/SIGTERM/SIGHUP as a flag the loops poll: a process stops between two frames,
+//! flushes its records and leaves the bus cleanly, and says which signal stopped it. A
+//! recorder whose writer died (a full disk, a panic) raises the same flag in a process that
+//! armed it, so the flight ends within a frame and the sink's `finish` reports the cause;
+//! [`stop_cause`] tells the two apart.
 
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU8, Ordering};
 
 static STOP: AtomicBool = AtomicBool::new(false);
 /// Set by [`install_stop_handler`]: a process's recorder failure stops its loop. Off in
@@ -11,6 +12,8 @@ static STOP: AtomicBool = AtomicBool::new(false);
 static RECORDER_FAILURE_STOPS: AtomicBool = AtomicBool::new(false);
 /// Why [`STOP`] was raised first: one of the `CAUSE_*` values.
 static CAUSE: AtomicU8 = AtomicU8::new(CAUSE_NONE);
+/// The first stop signal that arrived (0: none).
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
 const CAUSE_NONE: u8 = 0;
 const CAUSE_SIGNAL: u8 = 1;
@@ -19,23 +22,27 @@ const CAUSE_RECORDER: u8 = 2;
 /// Why a stop was requested.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StopCause {
-    /// SIGINT or SIGTERM (Ctrl-C, the launcher, the launcher's death: `die_with_parent`).
+    /// SIGINT, SIGTERM or SIGHUP (Ctrl-C, the launcher, the launcher's death:
+    /// `die_with_parent`); [`stop_signal`] says which.
     Signal,
     /// A record writer died or stalled: the sink's `finish` names the file and the error.
     RecorderFailed,
 }
 
-extern "C" fn on_signal(_sig: libc::c_int) {
+extern "C" fn on_signal(sig: libc::c_int) {
     let _ = CAUSE.compare_exchange(
         CAUSE_NONE,
         CAUSE_SIGNAL,
         Ordering::Relaxed,
         Ordering::Relaxed,
     );
+    // Only the first is kept: a second Ctrl-C after a SIGTERM does not rename the ending.
+    let _ = SIGNAL.compare_exchange(0, sig, Ordering::Relaxed, Ordering::Relaxed);
     STOP.store(true, Ordering::Relaxed);
 }
 
-/// Routes SIGINT and SIGTERM to [`stop_requested`], and arms a recorder failure to stop it.
+/// Routes SIGINT, SIGTERM and SIGHUP (a closed terminal) to [`stop_requested`], and arms a
+/// recorder failure to stop it.
 pub fn install_stop_handler() {
     RECORDER_FAILURE_STOPS.store(true, Ordering::Relaxed);
     let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
@@ -43,6 +50,7 @@ pub fn install_stop_handler() {
     unsafe {
         libc::signal(libc::SIGINT, handler);
         libc::signal(libc::SIGTERM, handler);
+        libc::signal(libc::SIGHUP, handler);
     }
 }
 
@@ -59,7 +67,7 @@ pub(crate) fn recorder_failed() {
     }
 }
 
-/// True once SIGINT or SIGTERM arrived, or a recorder failed (armed processes).
+/// True once SIGINT, SIGTERM or SIGHUP arrived, or a recorder failed (armed processes).
 pub fn stop_requested() -> bool {
     STOP.load(Ordering::Relaxed)
 }
@@ -91,4 +99,59 @@ pub fn die_with_parent(launcher_pid: Option<i32>) -> bool {
     let expected = launcher_pid.unwrap_or(before);
     let _ = set; // fails only for an invalid signal number
     after == expected
+}
+
+/// The first stop signal that arrived, if any.
+pub fn stop_signal() -> Option<libc::c_int> {
+    match SIGNAL.load(Ordering::Relaxed) {
+        0 => None,
+        s => Some(s),
+    }
+}
+
+/// "stopped by SIGTERM" (the signal that stopped this process), for its end reason.
+pub fn stop_reason() -> String {
+    match stop_signal() {
+        Some(s) => format!("stopped by {}", signal_name(s)),
+        None => "stopped by signal".into(),
+    }
+}
+
+/// The name of signal `sig` (`SIGTERM`), or `signal N` for one without a name here.
+pub fn signal_name(sig: libc::c_int) -> String {
+    let name = match sig {
+        libc::SIGHUP => "SIGHUP",
+        libc::SIGINT => "SIGINT (Ctrl-C)",
+        libc::SIGQUIT => "SIGQUIT",
+        libc::SIGILL => "SIGILL",
+        libc::SIGTRAP => "SIGTRAP",
+        libc::SIGABRT => "SIGABRT",
+        libc::SIGBUS => "SIGBUS",
+        libc::SIGFPE => "SIGFPE",
+        libc::SIGKILL => "SIGKILL",
+        libc::SIGUSR1 => "SIGUSR1",
+        libc::SIGSEGV => "SIGSEGV",
+        libc::SIGUSR2 => "SIGUSR2",
+        libc::SIGPIPE => "SIGPIPE",
+        libc::SIGALRM => "SIGALRM",
+        libc::SIGTERM => "SIGTERM",
+        libc::SIGXCPU => "SIGXCPU",
+        libc::SIGXFSZ => "SIGXFSZ",
+        _ => return format!("signal {sig}"),
+    };
+    name.into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_are_named() {
+        assert_eq!(signal_name(libc::SIGTERM), "SIGTERM");
+        assert_eq!(signal_name(libc::SIGINT), "SIGINT (Ctrl-C)");
+        assert_eq!(signal_name(libc::SIGHUP), "SIGHUP");
+        assert_eq!(signal_name(libc::SIGKILL), "SIGKILL");
+        assert_eq!(signal_name(77), "signal 77");
+    }
 }
