@@ -18,7 +18,7 @@ use zulu_msgs::{SensorFrame, Time};
 /// The real gain table and constants; a small guidance/estimator profile built here (the
 /// bench must not depend on the generated commands.csv / estimator_gains.csv).
 fn params() -> FswParams {
-    let dir = FswParams::default_dir();
+    let dir = FswParams::source_dir();
     let rows: Vec<(f64, [f64; 6])> = vec![
         (0.0, [48.766, 45.0, 0.0, 0.0, 0.0, 12800.0]),
         (5.0, [48.766, 26.0, 450_308.0, 450_308.0, 0.0, 12800.0]),

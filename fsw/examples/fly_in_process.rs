@@ -42,10 +42,9 @@ fn main() {
     }
     pc.dispersions.cg_offset_ft = [[0.0, ycg, 0.0]; 3];
     let cfg = FswConfig::default();
-    let vehicle = zulu_vehicle::VehicleData::load_default().expect("plant/data");
+    let vehicle = zulu_vehicle::VehicleData::embedded().expect("plant/data");
     let mut plant = Plant::new(vehicle, pc, cfg.period_s()).expect("plant");
-    let mut fsw =
-        FlightSoftware::new(FswParams::load_default().expect("fsw/data"), cfg).expect("fsw");
+    let mut fsw = FlightSoftware::new(FswParams::embedded().expect("fsw/data"), cfg).expect("fsw");
 
     let (mut gamma_min_4_8, mut theta_peak, mut alpha_peak, mut gamma_peak_20_30) =
         (f64::MAX, f64::MIN, f64::MIN, f64::MIN);

@@ -1,5 +1,7 @@
 //! The FSW's tunable configuration: the `[fsw]` table of the launch config.
 
+use std::path::PathBuf;
+
 use serde::{Deserialize, Serialize};
 
 use crate::FswError;
@@ -71,6 +73,10 @@ pub struct FswConfig {
     /// Largest |FSW time - stamp| of a ground command it accepts (s); older (or further
     /// ahead) commands are rejected as stale.
     pub ground_command_max_age_s: f64,
+    /// Directory of the parameter files (`fcs_gains.csv`, `commands.csv`,
+    /// `estimator_gains.csv`, `fsw_params.toml`) that replace the ones compiled in; empty:
+    /// the compiled-in `fsw/data` ([`crate::FswParams::for_config`]).
+    pub params_dir: PathBuf,
     pub limits: SensorLimits,
 }
 
@@ -92,6 +98,7 @@ impl Default for FswConfig {
             lateral_trim_rate_per_s: 0.1,
             lateral_trim_limit_rad_s2: 0.5,
             ground_command_max_age_s: 5.0,
+            params_dir: PathBuf::new(),
             limits: SensorLimits::default(),
         }
     }

@@ -30,6 +30,10 @@ pub enum FswError {
         value: String,
         allowed: &'static str,
     },
+    /// `[fsw] params_dir` names no usable parameter directory: it does not exist, lacks one
+    /// of the files, or a file does not load (`reason` names the file).
+    #[error("fsw config: key `params_dir` = \"{}\": {reason}", dir.display())]
+    ParamsDir { dir: PathBuf, reason: String },
     #[error("fsw parameters: `{key}` = {value} is invalid: {reason}")]
     Param {
         key: &'static str,

@@ -28,7 +28,12 @@ pub struct EstimatorTable {
 
 impl EstimatorTable {
     pub fn load(path: &Path) -> Result<Self, FswError> {
-        Self::from_table(TimeTable::load_csv(path, &ESTIMATOR_COLUMNS)?)
+        Self::parse(path, &crate::time_table::read_text(path)?)
+    }
+
+    /// [`EstimatorTable::load`] on the file's text; `origin` names it in errors.
+    pub fn parse(origin: &Path, text: &str) -> Result<Self, FswError> {
+        Self::from_table(TimeTable::parse_csv(origin, text, &ESTIMATOR_COLUMNS)?)
     }
 
     /// The slopes must not be positive (in body axes the force opposes the angle); a zero slope

@@ -52,8 +52,13 @@ pub struct GainTable {
 impl GainTable {
     /// Reads `fcs_gains.csv` (header must be the seed's).
     pub fn load(path: &Path) -> Result<Self, FswError> {
+        Self::parse(path, &crate::time_table::read_text(path)?)
+    }
+
+    /// [`GainTable::load`] on the file's text; `origin` names it in errors.
+    pub fn parse(origin: &Path, text: &str) -> Result<Self, FswError> {
         Ok(Self {
-            table: TimeTable::load_csv(path, &GAIN_COLUMNS)?,
+            table: TimeTable::parse_csv(origin, text, &GAIN_COLUMNS)?,
         })
     }
 

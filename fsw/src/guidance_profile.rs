@@ -39,7 +39,12 @@ pub struct GuidanceProfile {
 
 impl GuidanceProfile {
     pub fn load(path: &Path) -> Result<Self, FswError> {
-        Self::from_table(TimeTable::load_csv(path, &COMMAND_COLUMNS)?)
+        Self::parse(path, &crate::time_table::read_text(path)?)
+    }
+
+    /// [`GuidanceProfile::load`] on the file's text; `origin` names it in errors.
+    pub fn parse(origin: &Path, text: &str) -> Result<Self, FswError> {
+        Self::from_table(TimeTable::parse_csv(origin, text, &COMMAND_COLUMNS)?)
     }
 
     /// A profile from rows already built; the mass column must be positive.

@@ -45,6 +45,9 @@ pub use estimator_table::{EstimatorCoefficients, EstimatorTable, ESTIMATOR_COLUM
 pub use flight_software::{FlightSoftware, PhaseTransition};
 pub use gain_table::{FcsGains, GainTable, GAIN_COLUMNS};
 pub use guidance_profile::{GuidanceProfile, GuidanceSample, COMMAND_COLUMNS, THRUST3_COL};
-pub use params::{FswParams, COMMANDS_FILE, CONSTANTS_FILE, ESTIMATOR_FILE, GAINS_FILE};
+pub use params::{
+    FswParams, ParamTexts, COMMANDS_FILE, CONSTANTS_FILE, EMBEDDED, EMBEDDED_DIR, ESTIMATOR_FILE,
+    GAINS_FILE, PARAM_FILES,
+};
 pub use time_table::TimeTable;
 pub use washout::Washout;

@@ -13,6 +13,14 @@ pub struct TimeTable<const N: usize> {
     rows: Vec<[f64; N]>,
 }
 
+/// The whole text of `path`; the error names it.
+pub(crate) fn read_text(path: &Path) -> Result<String, FswError> {
+    std::fs::read_to_string(path).map_err(|source| FswError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 impl<const N: usize> TimeTable<N> {
     /// A table from its rows; `origin` names the data in the error message.
     ///
@@ -60,20 +68,16 @@ impl<const N: usize> TimeTable<N> {
     /// Reads a CSV file: `#` comment lines, a header whose column names must equal `columns`
     /// (time first, then the `N` value columns), then numeric rows.
     pub fn load_csv(path: &Path, columns: &[&str]) -> Result<Self, FswError> {
+        Self::parse_csv(path, &read_text(path)?, columns)
+    }
+
+    /// [`TimeTable::load_csv`] on text already in memory (`origin` names it in errors).
+    pub fn parse_csv(origin: &Path, text: &str, columns: &[&str]) -> Result<Self, FswError> {
         assert_eq!(
             columns.len(),
             N + 1,
             "column list must name time plus N columns"
         );
-        let text = std::fs::read_to_string(path).map_err(|source| FswError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse_csv(path, &text, columns)
-    }
-
-    /// [`TimeTable::load_csv`] on text already in memory (`origin` names it in errors).
-    pub fn parse_csv(origin: &Path, text: &str, columns: &[&str]) -> Result<Self, FswError> {
         let csv_err = |line: u64, reason: String| FswError::Csv {
             path: origin.to_path_buf(),
             line,

@@ -1,11 +1,11 @@
-//! The parameter set the fsw process flies: `FswParams::load_default()` on `fsw/data`, with
+//! The parameter set the fsw process flies: `FswParams::embedded()`, the compiled-in `fsw/data`, with
 //! the trajectory tool's generated `commands.csv` and `estimator_gains.csv`.
 
 use zulu_fsw::{FlightSoftware, FswConfig, FswParams};
 
 #[test]
 fn default_parameters_load_and_give_the_seed_timeline() {
-    let p = FswParams::load_default().unwrap_or_else(|e| panic!("fsw/data must load: {e}"));
+    let p = FswParams::embedded().unwrap_or_else(|e| panic!("fsw/data must load: {e}"));
     // Gain table verbatim: 33 rows, 0..320 s.
     assert_eq!(p.gains.table().times().len(), 33);
     let fsw = FlightSoftware::new(p, FswConfig::default()).unwrap();

@@ -45,10 +45,9 @@ fn thread_cpu_s() -> f64 {
 /// The flight in one process; returns (sim seconds, wall seconds, on-CPU seconds).
 fn in_process() -> (f64, f64, f64) {
     let cfg = FswConfig::default();
-    let vehicle = zulu_vehicle::VehicleData::load_default().expect("plant/data");
+    let vehicle = zulu_vehicle::VehicleData::embedded().expect("plant/data");
     let mut plant = Plant::new(vehicle, PlantConfig::default(), cfg.period_s()).expect("plant");
-    let mut fsw =
-        FlightSoftware::new(FswParams::load_default().expect("fsw/data"), cfg).expect("fsw");
+    let mut fsw = FlightSoftware::new(FswParams::embedded().expect("fsw/data"), cfg).expect("fsw");
     let t0 = Instant::now();
     let cpu0 = thread_cpu_s();
     let mut cutoff_t = None;

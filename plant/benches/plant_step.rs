@@ -38,7 +38,7 @@ fn powered_plant(vehicle: zulu_plant::VehicleModel, config: PlantConfig) -> Plan
 
 fn benches(c: &mut Criterion) {
     let zulu = zulu_plant::from_vehicle_data::vehicle_model(
-        &zulu_vehicle::VehicleData::load_default().unwrap(),
+        &zulu_vehicle::VehicleData::embedded().unwrap(),
     )
     .unwrap();
     bench_vehicle(c, "zulu", zulu);

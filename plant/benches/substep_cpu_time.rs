@@ -84,7 +84,7 @@ fn main() {
         return;
     }
     let zulu = zulu_plant::from_vehicle_data::vehicle_model(
-        &zulu_vehicle::VehicleData::load_default().unwrap(),
+        &zulu_vehicle::VehicleData::embedded().unwrap(),
     )
     .unwrap();
     measure("zulu", zulu);

@@ -2,9 +2,12 @@
 //! 5 ms RK4 substep (plant/README.md: its convergence table), J2 gravity, rotating Earth, no wind, no dispersions, perfect sensors.
 //! Every table rejects unknown keys; [`PlantConfig::validate`] names the key and its range.
 
-use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
-use crate::error::ConfigError;
+use serde::{Deserialize, Serialize};
+use zulu_vehicle::VehicleData;
+
+use crate::error::{ConfigError, PlantError};
 
 /// The plant's configuration (`[plant]` in the TOML launch config).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -17,6 +20,10 @@ pub struct PlantConfig {
     pub gravity_j2: bool,
     /// Earth rotation (off: the ECEF frame is inertial). Default true.
     pub earth_rotation: bool,
+    /// Directory of a vehicle data set (`vehicle.toml`, `propulsion.toml` and the tables they
+    /// name) that replaces the compiled-in `plant/data`; empty (default): the compiled-in one
+    /// ([`PlantConfig::vehicle_data`]).
+    pub vehicle_dir: PathBuf,
     pub wind: WindConfig,
     pub dispersions: DispersionConfig,
     pub sensors: SensorConfig,
@@ -28,6 +35,7 @@ impl Default for PlantConfig {
             substep_s: 0.005,
             gravity_j2: true,
             earth_rotation: true,
+            vehicle_dir: PathBuf::new(),
             wind: WindConfig::default(),
             dispersions: DispersionConfig::default(),
             sensors: SensorConfig::default(),
@@ -201,6 +209,26 @@ fn check(key: impl Into<String>, value: f64, min: f64, max: f64) -> Result<(), C
 }
 
 impl PlantConfig {
+    /// The vehicle data set this config flies: the compiled-in `plant/data` when
+    /// `vehicle_dir` is empty, else the data set in that directory. A directory that does not
+    /// exist, lacks a file or holds a bad one is refused as the key `vehicle_dir`, the
+    /// reason naming the file (an error of the embedded set is the data set's own).
+    pub fn vehicle_data(&self) -> Result<VehicleData, PlantError> {
+        if self.vehicle_dir.as_os_str().is_empty() {
+            return VehicleData::embedded().map_err(|e| PlantError::Vehicle(e.to_string()));
+        }
+        VehicleData::load_dir(&self.vehicle_dir).map_err(|e| {
+            PlantError::Config(ConfigError {
+                key: "vehicle_dir".into(),
+                value: format!("\"{}\"", self.vehicle_dir.display()),
+                allowed: format!(
+                    "a directory holding a vehicle data set (vehicle.toml, propulsion.toml \
+                     and the tables they name): {e}"
+                ),
+            })
+        })
+    }
+
     /// Checks every key against its allowed range; the error names the first bad key.
     ///
     /// ```

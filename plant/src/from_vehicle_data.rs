@@ -128,7 +128,7 @@ mod tests {
     /// are typed errors.
     #[test]
     fn data_set_converts_and_bad_slots_are_errors() {
-        let v = VehicleData::load_default().unwrap();
+        let v = VehicleData::embedded().unwrap();
         let m = vehicle_model(&v).unwrap();
         assert!(m.stages[0].engines[0].is_some() && m.stages[0].engines[1].is_some());
         assert!(m.stages[0].engines[2].is_none() && m.stages[1].engines[2].is_some());

@@ -178,7 +178,7 @@ impl Plant {
     /// A plant flying the `zulu_vehicle` data set, stepped in frames of `frame_dt_s`.
     ///
     /// ```
-    /// let v = zulu_vehicle::VehicleData::load_default().unwrap();
+    /// let v = zulu_vehicle::VehicleData::embedded().unwrap();
     /// let p = zulu_plant::Plant::new(v, zulu_plant::PlantConfig::default(), 0.01).unwrap();
     /// assert_eq!(p.sensors().stage, 1);
     /// assert!((p.sensors().nav_alt_ft - 43_031.0).abs() < 1e-6);

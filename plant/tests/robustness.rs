@@ -51,7 +51,7 @@ fn stepping_allocates_nothing() {
     config.sensors.gyro_noise_rad_s = 1e-4;
     config.dispersions.thrust_scale = [1.01, 0.99, 1.0];
     let zulu = Plant::new(
-        zulu_vehicle::VehicleData::load_default().unwrap(),
+        zulu_vehicle::VehicleData::embedded().unwrap(),
         config.clone(),
         0.01,
     )

@@ -11,7 +11,7 @@ use zulu_vehicle::VehicleData;
 const DT: f64 = 0.01;
 
 fn zulu() -> (VehicleData, Plant) {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     let p = Plant::new(v.clone(), PlantConfig::default(), DT).unwrap();
     (v, p)
 }

@@ -352,7 +352,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
     let fsw = std::thread::spawn(move || {
         let mut node = Iox2Node::open(&p2, "fsw").unwrap();
-        let params = zulu_fsw::FswParams::load_default().unwrap();
+        let params = zulu_fsw::FswParams::embedded().unwrap();
         let fsw = zulu_fsw::FlightSoftware::new(params, zulu_fsw::FswConfig::default()).unwrap();
         struct Real(zulu_fsw::FlightSoftware);
         impl FlightComputer for Real {

@@ -66,7 +66,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("fsw: warning: {w}"));
         }
     }
-    let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
+    let params = FswParams::for_config(&cfg.own).map_err(|e| format!("FSW parameters: {e}"))?;
     let fc = Fsw(FlightSoftware::new(params, cfg.own.clone()).map_err(|e| e.to_string())?);
     match cfg.tables.run.transport {
         Transport::Iceoryx2 => {

@@ -8,7 +8,7 @@ use zulu_fsw::{EstimatorTable, FswConfig, FswParams, GainTable, GuidanceProfile,
 pub use zulu_msgs::{SensorFrame, Time};
 
 pub fn data_dir() -> std::path::PathBuf {
-    FswParams::default_dir()
+    FswParams::source_dir()
 }
 
 /// A hand-made profile: theta/gamma commands, stage-1 thrust 2 x 450,308 lbf from 5 s to

@@ -9,7 +9,7 @@
 mod zulu_tables;
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use std::fmt::Debug;
 
@@ -31,6 +31,11 @@ pub trait Section: Serialize + DeserializeOwned + Default + Clone + Debug {
     /// Range checks of the library; the error names the full dotted key, the value and what
     /// is allowed, as every other table's.
     fn check(&self) -> Result<(), CheckError>;
+    /// The table's keys that name a file or directory (key in the table, path), for
+    /// [`LaunchConfig::parse`] to resolve before [`Section::check`]; none by default.
+    fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
+        Vec::new()
+    }
 }
 
 /// The `[fsw]` table also sets the frame rate of the whole run.
@@ -79,7 +84,7 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
         }
         zulu_runtime::config::refuse_unknown_tables(&table, file, &TABLES)?;
         let get = |name: &str| table.get(name).cloned();
-        let cfg = Self {
+        let mut cfg = Self {
             run: section(&file_buf, "run", get("run"), &set_keys)?,
             fsw: section(&file_buf, "fsw", get("fsw"), &set_keys)?,
             plant: section(&file_buf, "plant", get("plant"), &set_keys)?,
@@ -87,6 +92,24 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
             ros2: section(&file_buf, "ros2", get("ros2"), &set_keys)?,
             cores: section(&file_buf, "cores", get("cores"), &set_keys)?,
         };
+        // Relative paths: from the config file's directory, or from the current directory for
+        // a `--set` value (what a shell user typed). Absolute from here on, so that the
+        // processes and a re-flown `config.toml` find the same files wherever they run.
+        let config_dir = file.parent().unwrap_or(Path::new(""));
+        let fsw_paths = cfg
+            .fsw
+            .paths_mut()
+            .into_iter()
+            .map(|(k, p)| (F::TABLE, k, p));
+        let plant_paths = cfg
+            .plant
+            .paths_mut()
+            .into_iter()
+            .map(|(k, p)| (P::TABLE, k, p));
+        for (table, key, path) in fsw_paths.chain(plant_paths) {
+            let from_set = set_keys.contains(&format!("{table}.{key}"));
+            resolve_path(path, if from_set { Path::new("") } else { config_dir });
+        }
         cfg.check().map_err(|err| ConfigError::Range {
             file: file_buf.clone(),
             err,
@@ -143,6 +166,16 @@ impl<F: FswSection, P: Section> LaunchConfig<F, P> {
     }
 }
 
+/// `path` made absolute: a relative one joined to `base` (itself relative to the current
+/// directory when relative); an empty path stays empty (it means "none": the compiled-in
+/// data). When the current directory is unreadable the path is left as joined.
+fn resolve_path(path: &mut PathBuf, base: &Path) {
+    if path.as_os_str().is_empty() || path.is_absolute() {
+        return;
+    }
+    let joined = base.join(&*path);
+    *path = std::path::absolute(&joined).unwrap_or(joined);
+}
 /// Applies `KEY=VALUE` (VALUE in TOML syntax; a bare word is a string); returns KEY.
 fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> {
     let set_err = |reason: &str| ConfigError::Set {

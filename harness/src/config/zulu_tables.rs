@@ -2,10 +2,14 @@
 //! in the one shape every table reports (`CheckError { key, value, allowed }`, the key dotted
 //! from the table's name).
 
+use std::path::PathBuf;
+
 use super::{CheckError, FswSection, LaunchConfig, Section};
 
 impl Section for zulu_fsw::FswConfig {
     const TABLE: &'static str = "fsw";
+    /// The ranges, and a `params_dir` loaded whole: a missing or bad parameter file refuses
+    /// the config before any process starts (the `fsw` process loads it again itself).
     fn check(&self) -> Result<(), CheckError> {
         self.validate().map_err(|e| match e {
             zulu_fsw::FswError::Config {
@@ -14,7 +18,21 @@ impl Section for zulu_fsw::FswConfig {
                 allowed,
             } => CheckError::new(&format!("fsw.{key}"), value, &format!("allowed {allowed}")),
             other => CheckError::new("fsw", "", &other.to_string()),
-        })
+        })?;
+        if self.params_dir.as_os_str().is_empty() {
+            return Ok(());
+        }
+        let dir = format!("\"{}\"", self.params_dir.display());
+        match zulu_fsw::FswParams::for_config(self) {
+            Ok(_) => Ok(()),
+            Err(zulu_fsw::FswError::ParamsDir { reason, .. }) => {
+                Err(CheckError::new("fsw.params_dir", dir, &reason))
+            }
+            Err(other) => Err(CheckError::new("fsw.params_dir", dir, &other.to_string())),
+        }
+    }
+    fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
+        vec![("params_dir", &mut self.params_dir)]
     }
 }
 
@@ -26,14 +44,31 @@ impl FswSection for zulu_fsw::FswConfig {
 
 impl Section for zulu_plant::PlantConfig {
     const TABLE: &'static str = "plant";
+    /// The ranges, and a `vehicle_dir` loaded whole, as for `[fsw] params_dir`.
     fn check(&self) -> Result<(), CheckError> {
-        self.validate().map_err(|e| {
+        let plant_key = |e: zulu_plant::ConfigError| {
             CheckError::new(
                 &format!("plant.{}", e.key),
                 &e.value,
                 &format!("allowed {}", e.allowed),
             )
-        })
+        };
+        self.validate().map_err(plant_key)?;
+        if self.vehicle_dir.as_os_str().is_empty() {
+            return Ok(());
+        }
+        match self.vehicle_data() {
+            Ok(_) => Ok(()),
+            Err(zulu_plant::PlantError::Config(e)) => Err(plant_key(e)),
+            Err(other) => Err(CheckError::new(
+                "plant.vehicle_dir",
+                format!("\"{}\"", self.vehicle_dir.display()),
+                &other.to_string(),
+            )),
+        }
+    }
+    fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
+        vec![("vehicle_dir", &mut self.vehicle_dir)]
     }
 }
 

@@ -13,7 +13,6 @@ use zulu_runtime::config::{Mode, ProcessConfig, Transport};
 use zulu_runtime::{
     install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
 };
-use zulu_vehicle::VehicleData;
 
 /// The 6-DOF library as the process's plant model.
 struct SixDof(Plant);
@@ -46,7 +45,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("plant: warning: {w}"));
         }
     }
-    let vehicle = VehicleData::load_default().map_err(|e| format!("vehicle data: {e}"))?;
+    let vehicle = cfg.own.vehicle_data().map_err(|e| e.to_string())?;
     let plant = Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
     let mut model = SixDof(plant);
     let stats = match cfg.tables.run.transport {

@@ -179,7 +179,13 @@ impl AeroTable {
 
     /// Reads a table from the CSV format described in the module docs.
     pub fn load_csv(path: &Path) -> Result<Self, VehicleDataError> {
-        let rows = crate::csv_io::read_rows(
+        Self::parse_csv(path, &crate::csv_io::read_text(path)?)
+    }
+
+    /// [`AeroTable::load_csv`] on the file's text; `path` only names it in errors.
+    pub fn parse_csv(path: &Path, text: &str) -> Result<Self, VehicleDataError> {
+        let rows = crate::csv_io::parse_rows(
+            text,
             path,
             &[
                 "mach",

@@ -14,15 +14,16 @@ pub(crate) struct Row {
     pub source: String,
 }
 
-/// Reads `path`; its header must be exactly `numeric` (plus `source` last if the file has it).
-pub(crate) fn read_rows(path: &Path, numeric: &[&str]) -> Result<Vec<Row>, VehicleDataError> {
-    let text = std::fs::read_to_string(path).map_err(|source| VehicleDataError::Io {
+/// The whole text of `path`; the error names it.
+pub(crate) fn read_text(path: &Path) -> Result<String, VehicleDataError> {
+    std::fs::read_to_string(path).map_err(|source| VehicleDataError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
-    parse_rows(&text, path, numeric)
+    })
 }
 
+/// The rows of a table's text (`path` names it in errors); its header must be exactly
+/// `numeric` (plus `source` last if the file has it).
 pub(crate) fn parse_rows(
     text: &str,
     path: &Path,

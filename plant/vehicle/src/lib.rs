@@ -35,7 +35,7 @@
 //! [`ThrustCurve::thrust_lbf`]) is allocation-free, so it can run in every RK4 substep.
 //!
 //! ```no_run
-//! let v = zulu_vehicle::VehicleData::load_default()?;
+//! let v = zulu_vehicle::VehicleData::embedded()?;
 //! let c = v.stages[0].aero.coefficients(1.34, 4.88_f64.to_radians(), 0.0);
 //! let mp = v.mass_table.at_mass(10600.0);
 //! let t = v.stages[0].engines[0].thrust.thrust_lbf(25.0);
@@ -58,6 +58,7 @@ pub mod nominal;
 pub mod synthesis;
 pub mod thrust;
 
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 pub use aero::{AeroCoefficients, AeroTable, DampingDerivatives};
@@ -128,30 +129,118 @@ pub struct EngineData {
     pub isp_s: f64,
 }
 
+/// How errors name the embedded files (`(embedded) plant/data/vehicle.toml`): not a path on
+/// any disk.
+pub const EMBEDDED_DIR: &str = "(embedded) plant/data";
+
+/// The committed data set as compiled into this library: (file name, text) of every file
+/// [`VehicleData::load`] reads from `plant/data` (a test checks they equal the files and that
+/// the embedded set loads, i.e. that it lacks none that `vehicle.toml` names).
+pub const EMBEDDED: [(&str, &str); 8] = [
+    ("vehicle.toml", include_str!("../../data/vehicle.toml")),
+    (
+        "propulsion.toml",
+        include_str!("../../data/propulsion.toml"),
+    ),
+    (
+        "mass_properties.csv",
+        include_str!("../../data/mass_properties.csv"),
+    ),
+    (
+        "aero_stage1.csv",
+        include_str!("../../data/aero_stage1.csv"),
+    ),
+    (
+        "aero_stage2.csv",
+        include_str!("../../data/aero_stage2.csv"),
+    ),
+    (
+        "thrust_stage1.csv",
+        include_str!("../../data/thrust_stage1.csv"),
+    ),
+    (
+        "thrust_stage2.csv",
+        include_str!("../../data/thrust_stage2.csv"),
+    ),
+    (
+        "thrust_stage3.csv",
+        include_str!("../../data/thrust_stage3.csv"),
+    ),
+];
+
 impl VehicleData {
-    /// The directory of the committed data set, `plant/data`.
-    pub fn default_dir() -> PathBuf {
+    /// `plant/data` of the source tree this library was built from: only for the tools and
+    /// tests that read or rewrite the committed files; a binary flies
+    /// [`VehicleData::embedded`].
+    pub fn source_dir() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../data")
     }
 
-    /// Loads the committed data set from `plant/data`.
-    pub fn load_default() -> Result<Self, VehicleDataError> {
-        Self::load(&Self::default_dir())
+    /// The committed data set compiled into the library ([`EMBEDDED`]).
+    pub fn embedded() -> Result<Self, VehicleDataError> {
+        let dir = Path::new(EMBEDDED_DIR);
+        Self::parse(dir, &|name| {
+            EMBEDDED
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, text)| Cow::Borrowed(*text))
+                .ok_or_else(|| {
+                    VehicleDataError::invalid(
+                        dir.join(name),
+                        "file",
+                        "not in the embedded data set (vehicle.toml names a file it lacks)",
+                    )
+                })
+        })
+    }
+
+    /// A data-set directory named by a config: it must be a directory, and hold
+    /// `vehicle.toml`, `propulsion.toml` and every table they name (errors name the file).
+    pub fn load_dir(dir: &Path) -> Result<Self, VehicleDataError> {
+        match std::fs::metadata(dir) {
+            Ok(m) if m.is_dir() => Self::load(dir),
+            Ok(_) => Err(VehicleDataError::invalid(
+                dir,
+                "directory",
+                "not a directory",
+            )),
+            Err(source) => Err(VehicleDataError::Io {
+                path: dir.to_path_buf(),
+                source,
+            }),
+        }
     }
 
     /// Loads `dir/vehicle.toml` and the files it names.
     pub fn load(dir: &Path) -> Result<Self, VehicleDataError> {
-        let vpath = dir.join("vehicle.toml");
-        let vf: config::VehicleFile = read_toml(&vpath)?;
-        let ppath = dir.join("propulsion.toml");
-        let pf: config::PropulsionFile = read_toml(&ppath)?;
-        validate_vehicle(&vf, &vpath)?;
+        Self::parse(dir, &|name| {
+            csv_io::read_text(&dir.join(name)).map(Cow::Owned)
+        })
+    }
 
-        let mass_table = MassTable::load_csv(&dir.join(&vf.mass_table))?;
+    /// The data set from its files' text: `text_of(name)` gives the text of the file `name`
+    /// (`vehicle.toml`, `propulsion.toml` and the tables `vehicle.toml` names); `dir` only
+    /// names the files in errors (`dir/name`).
+    pub fn parse(
+        dir: &Path,
+        text_of: &dyn Fn(&str) -> Result<Cow<'static, str>, VehicleDataError>,
+    ) -> Result<Self, VehicleDataError> {
+        let vpath = dir.join("vehicle.toml");
+        let vf: config::VehicleFile = parse_toml(&vpath, &text_of("vehicle.toml")?)?;
+        let ppath = dir.join("propulsion.toml");
+        let pf: config::PropulsionFile = parse_toml(&ppath, &text_of("propulsion.toml")?)?;
+        validate_vehicle(&vf, &vpath)?;
+        let table = |name: &str| -> Result<(PathBuf, Cow<'static, str>), VehicleDataError> {
+            Ok((dir.join(name), text_of(name)?))
+        };
+
+        let (path, text) = table(&vf.mass_table)?;
+        let mass_table = MassTable::parse_csv(&path, &text)?;
         let a = &vf.actuator;
         let mut stages = Vec::with_capacity(3);
         for (k, sf) in vf.stage.iter().enumerate() {
-            let aero = AeroTable::load_csv(&dir.join(&sf.aero_table))?;
+            let (path, text) = table(&sf.aero_table)?;
+            let aero = AeroTable::parse_csv(&path, &text)?;
             let mut engines = Vec::new();
             for (j, ef) in sf.engine.iter().enumerate() {
                 let key = format!("stage[{k}].engine[{j}]");
@@ -178,7 +267,10 @@ impl VehicleData {
                     rate_limit_rad_s: a.rate_limit_deg_s.to_radians(),
                     actuator_bandwidth_rad_s: a.bandwidth_rad_s,
                     actuator_damping_ratio: a.damping_ratio,
-                    thrust: ThrustCurve::load_csv(&dir.join(&p.thrust_curve))?,
+                    thrust: {
+                        let (path, text) = table(&p.thrust_curve)?;
+                        ThrustCurve::parse_csv(&path, &text)?
+                    },
                     isp_s: p.isp_s,
                 });
             }
@@ -225,11 +317,15 @@ impl VehicleData {
 pub(crate) fn read_toml<T: serde::de::DeserializeOwned>(
     path: &Path,
 ) -> Result<T, VehicleDataError> {
-    let text = std::fs::read_to_string(path).map_err(|source| VehicleDataError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    toml::from_str(&text).map_err(|e| VehicleDataError::Toml {
+    parse_toml(path, &csv_io::read_text(path)?)
+}
+
+/// A TOML file's text (`path` names it in errors) as `T`.
+fn parse_toml<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    text: &str,
+) -> Result<T, VehicleDataError> {
+    toml::from_str(text).map_err(|e| VehicleDataError::Toml {
         path: path.to_path_buf(),
         message: e.to_string(),
     })

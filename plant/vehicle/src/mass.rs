@@ -121,7 +121,12 @@ impl MassTable {
 
     /// Reads the CSV format of the module docs.
     pub fn load_csv(path: &Path) -> Result<Self, VehicleDataError> {
-        let rows = crate::csv_io::read_rows(path, &MASS_COLUMNS)?;
+        Self::parse_csv(path, &crate::csv_io::read_text(path)?)
+    }
+
+    /// [`MassTable::load_csv`] on the file's text; `path` only names it in errors.
+    pub fn parse_csv(path: &Path, text: &str) -> Result<Self, VehicleDataError> {
+        let rows = crate::csv_io::parse_rows(text, path, &MASS_COLUMNS)?;
         let points = rows
             .into_iter()
             .map(|r| {

@@ -96,7 +96,12 @@ impl ThrustCurve {
 
     /// Reads the CSV format of the module docs.
     pub fn load_csv(path: &Path) -> Result<Self, VehicleDataError> {
-        let rows = crate::csv_io::read_rows(path, &["t_since_ignition_s", "thrust_lbf"])?;
+        Self::parse_csv(path, &crate::csv_io::read_text(path)?)
+    }
+
+    /// [`ThrustCurve::load_csv`] on the file's text; `path` only names it in errors.
+    pub fn parse_csv(path: &Path, text: &str) -> Result<Self, VehicleDataError> {
+        let rows = crate::csv_io::parse_rows(text, path, &["t_since_ignition_s", "thrust_lbf"])?;
         Self::new(
             rows.into_iter()
                 .map(|r| (r.values[0], r.values[1], r.source))

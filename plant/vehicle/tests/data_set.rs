@@ -6,7 +6,7 @@ use zulu_vehicle::synthesis::{synthesize, GENERATED_FILES};
 use zulu_vehicle::{VehicleData, VehicleDataError};
 
 fn data_dir() -> PathBuf {
-    VehicleData::default_dir()
+    VehicleData::source_dir()
 }
 
 #[test]
@@ -24,7 +24,7 @@ fn committed_generated_files_are_exactly_what_the_synthesis_tool_writes() {
 
 #[test]
 fn data_set_shape() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     assert_eq!(v.stages[0].aero.machs().len(), 16);
     assert_eq!(v.stages[0].aero.alphas_deg().len(), 24);
     assert_eq!(v.stages[0].aero.betas_deg().len(), 3);
@@ -54,7 +54,7 @@ fn data_set_shape() {
 
 #[test]
 fn thrust_is_zero_before_ignition_and_after_burnout() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     for s in &v.stages {
         let c = &s.engines[0].thrust;
         assert_eq!(c.thrust_lbf(-0.1), 0.0);
@@ -69,7 +69,7 @@ fn thrust_is_zero_before_ignition_and_after_burnout() {
 
 #[test]
 fn lookups_clamp_at_the_grid_edges_and_propagate_nan() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     let a = &v.stages[0].aero;
     let edge = a.coefficients(10.0, 160f64.to_radians(), 5f64.to_radians());
     let beyond = a.coefficients(30.0, 200f64.to_radians(), 20f64.to_radians());
@@ -86,7 +86,7 @@ fn lookups_clamp_at_the_grid_edges_and_propagate_nan() {
 
 #[test]
 fn interpolation_between_nodes_is_linear() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     let a = &v.stages[1].aero;
     let n0 = a.node(3, 5, 1);
     let n1 = a.node(3, 6, 1);
@@ -166,4 +166,58 @@ fn malformed_csv_names_the_file_and_column() {
     edit(&d, "aero_stage2.csv", "\n0.35,-4,-5,", "\n0.36,-4,-5,");
     let msg = VehicleData::load(&d).unwrap_err().to_string();
     assert!(msg.contains("aero_stage2.csv"), "{msg}");
+}
+
+/// The compiled-in copy cannot drift from `plant/data`: each embedded file is the committed
+/// one byte for byte, and it is every file the loader reads (the embedded set loads, and
+/// every `.csv`/`.toml` of `plant/data` the loader does not read is a tool's input).
+#[test]
+fn embedded_data_set_is_the_committed_one() {
+    for (name, text) in zulu_vehicle::EMBEDDED {
+        let on_disk = std::fs::read_to_string(data_dir().join(name)).unwrap();
+        assert!(
+            text == on_disk,
+            "embedded {name} differs from plant/data/{name}"
+        );
+    }
+    let mut not_embedded: Vec<String> = std::fs::read_dir(data_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !zulu_vehicle::EMBEDDED.iter().any(|(e, _)| e == n))
+        .collect();
+    not_embedded.sort();
+    assert_eq!(
+        not_embedded,
+        ["README.md", "synthesis.toml", "trajectory_design.csv"],
+        "only the docs and the tools' inputs stay out of the binaries"
+    );
+    let embedded = VehicleData::embedded().unwrap();
+    let loaded = VehicleData::load(&data_dir()).unwrap();
+    // VehicleData has no PartialEq: its Debug text holds every value, bit-exact floats.
+    assert_eq!(format!("{embedded:?}"), format!("{loaded:?}"));
+}
+
+#[test]
+fn a_vehicle_dir_replaces_the_embedded_set_and_is_checked() {
+    let d = tmp_dir("override");
+    edit(&d, "propulsion.toml", "isp_s = 276", "isp_s = 280");
+    let v = VehicleData::load_dir(&d).unwrap();
+    let embedded = VehicleData::embedded().unwrap();
+    let isp = |v: &VehicleData| v.stages[1].engines[0].isp_s;
+    assert_eq!((isp(&v), isp(&embedded)), (280.0, 276.0));
+    // Not a directory, no directory, a table missing: each named.
+    let e = VehicleData::load_dir(&d.join("vehicle.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("vehicle.toml") && e.contains("not a directory"),
+        "{e}"
+    );
+    let gone = d.join("gone");
+    let e = VehicleData::load_dir(&gone).unwrap_err().to_string();
+    assert!(e.contains(&gone.display().to_string()), "{e}");
+    std::fs::remove_file(d.join("thrust_stage3.csv")).unwrap();
+    let e = VehicleData::load_dir(&d).unwrap_err().to_string();
+    assert!(e.contains("thrust_stage3.csv"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
 }

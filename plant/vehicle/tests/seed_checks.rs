@@ -5,7 +5,7 @@ use zulu_vehicle::checks::{seed_checks, Check};
 use zulu_vehicle::VehicleData;
 
 fn checks_matching(pat: &str) -> Vec<Check> {
-    let v = VehicleData::load_default().expect("committed data set loads");
+    let v = VehicleData::embedded().expect("committed data set loads");
     let c: Vec<Check> = seed_checks(&v)
         .into_iter()
         .filter(|c| c.quantity.contains(pat))
@@ -73,7 +73,7 @@ fn t30_pitch_time_to_double() {
 
 #[test]
 fn every_check_passes_and_none_is_nan() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     for c in seed_checks(&v) {
         assert!(c.data_value.is_finite(), "{}", c.quantity);
         assert!(c.passes(), "{}", c.quantity);
@@ -83,7 +83,7 @@ fn every_check_passes_and_none_is_nan() {
 #[test]
 fn a_check_fails_when_the_data_are_off() {
     // the checks can fail: scale Iyy of the loaded table by 10% and the Kml2 thrust check breaks
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     let t = 30.0;
     let good = zulu_vehicle::checks::thrust_from_kml2_lbf(&v, t, -0.112);
     let f = v.nominal_thrust_lbf(t);
@@ -93,9 +93,9 @@ fn a_check_fails_when_the_data_are_off() {
 
 #[test]
 fn readme_check_table_is_the_current_output() {
-    let v = VehicleData::load_default().unwrap();
+    let v = VehicleData::embedded().unwrap();
     let table = zulu_vehicle::checks::markdown_table(&seed_checks(&v));
-    let readme = std::fs::read_to_string(VehicleData::default_dir().join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(VehicleData::source_dir().join("README.md")).unwrap();
     assert!(
         readme.contains(&table),
         "plant/data/README.md check table is stale: paste `cargo run -p zulu_vehicle --bin vehicle_checks`"

@@ -10,7 +10,7 @@ fn main() -> ExitCode {
     let dir = std::env::args_os()
         .nth(1)
         .map(PathBuf::from)
-        .unwrap_or_else(zulu_vehicle::VehicleData::default_dir);
+        .unwrap_or_else(zulu_vehicle::VehicleData::source_dir);
     let v = match zulu_vehicle::VehicleData::load(&dir) {
         Ok(v) => v,
         Err(e) => {
