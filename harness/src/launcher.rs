@@ -59,32 +59,9 @@ pub fn sibling_binary(name: &str) -> Result<PathBuf, String> {
     }
 }
 
-/// The source tree's commit (with `-dirty` when tracked files changed), or "unknown".
+/// The commit this `zulu` was built from: [`crate::GIT_COMMIT`] (summary.json's `git_commit`).
 pub fn git_commit() -> String {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let run = |args: &[&str]| {
-        Command::new("git")
-            .arg("-C")
-            .arg(&root)
-            .args(args)
-            .stderr(Stdio::null())
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match run(&["rev-parse", "HEAD"]) {
-        Some(h) if !h.is_empty() => {
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
-            if dirty {
-                format!("{h}-dirty")
-            } else {
-                h
-            }
-        }
-        _ => "unknown".into(),
-    }
+    crate::GIT_COMMIT.to_string()
 }
 
 fn describe(name: &str, s: ExitStatus) -> String {

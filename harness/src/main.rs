@@ -6,10 +6,23 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use zulu_harness::launcher::{fly, FlyError};
 
+/// Every exit status `zulu` gives (`main` below and `FlyError`; 2 also for clap's usage errors).
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  the flight ran to its end: orbit insertion, or run.duration_s reached without it
+     (summary.json `completed` says which); also --help and --version
+  1  the flight failed or could not start: plant or fsw failed or was killed, Ctrl-C, the FSW
+     in safe mode not ordered by the ground, a timing budget broken, a record, stats file or
+     output missing or unwritable (summary.json `error` and stderr name it)
+  2  the config was refused (unknown key, wrong type, out-of-range value, a params_dir or
+     vehicle_dir that does not load), or the command line is wrong";
+
 #[derive(Parser)]
 #[command(
     name = "zulu",
-    about = "Fly the Zulu FSW against the plant over the avionics bus"
+    version = zulu_harness::VERSION,
+    about = "Fly the Zulu FSW against the plant over the avionics bus",
+    after_help = EXIT_CODES
 )]
 struct Cli {
     #[command(subcommand)]

@@ -63,6 +63,16 @@ pub struct ProcArgs {
     pub epoch_ns: u64,
 }
 
+impl ProcArgs {
+    /// The process's command line, `--version` printing `name version` (the binary's
+    /// version and build commit, which the runtime cannot know itself).
+    pub fn parse_named(name: &'static str, version: &'static str) -> Self {
+        use clap::{CommandFactory, FromArgMatches};
+        let matches = Self::command().name(name).version(version).get_matches();
+        Self::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    }
+}
+
 /// Busy-waits until `poll` returns `Some`, a stop is requested or `deadline_ns` passes. The
 /// fast path of lockstep: no syscall while the peer answers within microseconds.
 ///

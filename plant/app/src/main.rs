@@ -2,7 +2,6 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
@@ -83,8 +82,16 @@ fn fly<N: BusNode>(
     flown
 }
 
+/// `plant --version`: the crate version and the commit of the build (`build.rs`).
+const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("ZULU_GIT_COMMIT"),
+    ")"
+);
+
 fn main() -> ExitCode {
-    let args = ProcArgs::parse();
+    let args = ProcArgs::parse_named("plant", VERSION);
     install_stop_handler();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
