@@ -631,10 +631,13 @@ fn pitch_loop(c: &Condition, g: &FcsGains, delay_s: f64) -> impl Fn(f64) -> Comp
     }
 }
 
+/// One margin: (frequency rad/s, margin dB or deg).
+type Margin = (f64, f64);
+
 /// Gain margins (dB, at every crossing of the negative real axis: positive = how much the
 /// gain can rise for |L| < 1 crossings, or fall for |L| > 1 crossings) and phase margins (deg,
 /// at every |L| = 1 crossing).
-fn margins(l: impl Fn(f64) -> Complex<f64>) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+fn margins(l: impl Fn(f64) -> Complex<f64>) -> (Vec<Margin>, Vec<Margin>) {
     let ws: Vec<f64> = (0..=40_000)
         .map(|i| 10f64.powf(-3.0 + 6.0 * i as f64 / 40_000.0))
         .collect();
