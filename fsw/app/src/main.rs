@@ -2,7 +2,6 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::{BusNode, Topic};
@@ -64,7 +63,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("fsw: warning: {w}"));
         }
     }
-    let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
+    let params = FswParams::for_config(&cfg.own).map_err(|e| format!("FSW parameters: {e}"))?;
     let fc = Fsw(FlightSoftware::new(params, cfg.own.clone()).map_err(|e| e.to_string())?);
     match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
@@ -117,8 +116,16 @@ fn fly<N: BusNode>(
     Ok(())
 }
 
+/// `fsw --version`: the crate version and the commit of the build (`build.rs`).
+const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("ZULU_GIT_COMMIT"),
+    ")"
+);
+
 fn main() -> ExitCode {
-    let args = ProcArgs::parse();
+    let args = ProcArgs::parse_named("fsw", VERSION);
     if let Err(e) = zulu_runtime::start_process() {
         zulu_runtime::say(&format!("fsw: error: {e}"));
         return ExitCode::FAILURE;

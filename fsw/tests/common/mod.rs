@@ -8,7 +8,7 @@ use zulu_fsw::{EstimatorTable, FswConfig, FswParams, GainTable, GuidanceProfile,
 pub use zulu_msgs::{SensorFrame, Time};
 
 pub fn data_dir() -> std::path::PathBuf {
-    FswParams::default_dir()
+    FswParams::source_dir()
 }
 
 /// A hand-made profile: theta/gamma commands, stage-1 thrust 2 x 450,308 lbf from 5 s to
@@ -100,7 +100,7 @@ pub fn frame(k: u64) -> SensorFrame {
     } else {
         3
     };
-    let on = [t >= 5.0 && t < 91.2, t >= 5.0 && t < 91.2, t >= 90.6];
+    let on = [(5.0..91.2).contains(&t), (5.0..91.2).contains(&t), t >= 90.6];
     SensorFrame {
         seq: k,
         stamp: Time::from_secs_f64(t),

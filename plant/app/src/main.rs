@@ -2,7 +2,6 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
@@ -10,7 +9,6 @@ use zulu_plant::{Plant, PlantConfig};
 use zulu_plant_app::{run_plant_tapped, PlantStats, SixDof};
 use zulu_runtime::config::{Mode, ProcessConfig, Transport};
 use zulu_runtime::{ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side};
-use zulu_vehicle::VehicleData;
 
 fn run(args: &ProcArgs) -> Result<(), String> {
     let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)
@@ -22,7 +20,7 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("plant: warning: {w}"));
         }
     }
-    let vehicle = VehicleData::load_default().map_err(|e| format!("vehicle data: {e}"))?;
+    let vehicle = cfg.own.vehicle_data().map_err(|e| e.to_string())?;
     let plant = Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
     let mut model = SixDof(plant);
     let stats = match cfg.tables.run.transport {
@@ -71,8 +69,16 @@ fn fly<N: BusNode>(
     Ok(stats)
 }
 
+/// `plant --version`: the crate version and the commit of the build (`build.rs`).
+const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("ZULU_GIT_COMMIT"),
+    ")"
+);
+
 fn main() -> ExitCode {
-    let args = ProcArgs::parse();
+    let args = ProcArgs::parse_named("plant", VERSION);
     if let Err(e) = zulu_runtime::start_process() {
         zulu_runtime::say(&format!("plant: error: {e}"));
         return ExitCode::FAILURE;
