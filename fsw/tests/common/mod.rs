@@ -100,7 +100,11 @@ pub fn frame(k: u64) -> SensorFrame {
     } else {
         3
     };
-    let on = [(5.0..91.2).contains(&t), (5.0..91.2).contains(&t), t >= 90.6];
+    let on = [
+        (5.0..91.2).contains(&t),
+        (5.0..91.2).contains(&t),
+        t >= 90.6,
+    ];
     SensorFrame {
         seq: k,
         stamp: Time::from_secs_f64(t),

@@ -26,7 +26,7 @@ impl Rng {
 }
 
 fn plant() -> SixDof {
-    let v = zulu_vehicle::VehicleData::load_default().unwrap();
+    let v = zulu_vehicle::VehicleData::embedded().unwrap();
     SixDof(Plant::new(v, PlantConfig::default(), 0.01).unwrap())
 }
 
