@@ -330,7 +330,7 @@ fn fuzz_random_frames_never_panic_nor_exceed_limits() {
     let mut fsw = fsw();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for k in 0..100_000u64 {
-        let f = if rng.next() % 3 == 0 {
+        let f = if rng.next().is_multiple_of(3) {
             // Mostly-valid frames keep the FSW in and out of safe mode.
             let mut f = frame(k);
             f.gyro_rate_rad_s[(rng.next() % 3) as usize] = rng.f() * 1e-3;
@@ -355,9 +355,9 @@ fn fuzz_random_frames_never_panic_nor_exceed_limits() {
             f.gimbal_pitch_rad = [rng.f(), rng.f(), rng.f()];
             f.gimbal_yaw_rad = [rng.f(), rng.f(), rng.f()];
             f.engine_on = [
-                rng.next() % 2 == 0,
-                rng.next() % 2 == 0,
-                rng.next() % 2 == 0,
+                rng.next().is_multiple_of(2),
+                rng.next().is_multiple_of(2),
+                rng.next().is_multiple_of(2),
             ];
             f.stage = (rng.next() % 5) as u8;
             f

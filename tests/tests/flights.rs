@@ -317,7 +317,10 @@ fn killing_the_plant_puts_the_fsw_in_safe_mode_and_the_flight_fails_loudly() {
     pump.join().unwrap();
     err.extend(rx.try_iter().map(|l| l + "\n"));
     assert_eq!(status.code(), Some(1), "{err}");
-    assert!(err.contains("plant was killed by signal 9"), "{err}");
+    assert!(
+        err.contains("plant was killed by SIGKILL (signal 9)"),
+        "{err}"
+    );
     assert!(err.contains("flight failed"), "{err}");
     let line = err
         .lines()

@@ -256,7 +256,10 @@ fn a_killed_plant_loses_at_most_a_flush_period_and_the_failure_time_is_true() {
     let st = f.wait(Duration::from_secs(60));
     let err = f.text.clone();
     assert_eq!(st.code(), Some(1), "{err}");
-    assert!(err.contains("plant was killed by signal 9"), "{err}");
+    assert!(
+        err.contains("plant was killed by SIGKILL (signal 9)"),
+        "{err}"
+    );
     let reported = failure_t(&err);
     // The plant had reached `seen_t` when it said so; the kill followed within a few wall
     // seconds at most (5 s of sim per wall second).
