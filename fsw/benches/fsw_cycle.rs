@@ -13,7 +13,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use zulu_fsw::{
     EstimatorTable, FlightSoftware, FswConfig, FswParams, GainTable, GuidanceProfile, TimeTable,
 };
-use zulu_msgs::{SensorFrame, Time};
+use zulu_msgs::{Flag, SensorFrame, Time};
 
 /// The real gain table and constants; a small guidance/estimator profile built here (the
 /// bench must not depend on the generated commands.csv / estimator_gains.csv).
@@ -69,7 +69,7 @@ fn frame(k: u64) -> SensorFrame {
         nav_heading_rad: 0.005,
         gimbal_pitch_rad: [0.012; 3],
         gimbal_yaw_rad: [0.001; 3],
-        engine_on: [t < 91.2, t < 91.2, t > 90.6],
+        engine_on: [t < 91.2, t < 91.2, t > 90.6].map(Flag::new),
         stage: if t < 91.2 {
             1
         } else if t < 170.0 {
@@ -77,6 +77,7 @@ fn frame(k: u64) -> SensorFrame {
         } else {
             3
         },
+        ..Default::default()
     }
 }
 

@@ -104,7 +104,7 @@ fn main() {
                 gimbal_excess.max((cmd.gimbal_pitch_cmd_rad[i] - mount).abs().to_degrees() - 5.0);
             gimbal_excess = gimbal_excess.max(cmd.gimbal_yaw_cmd_rad[i].abs().to_degrees() - 5.0);
         }
-        if cmd.cutoff && cutoff.is_none() {
+        if cmd.cutoff.is_set() && cutoff.is_none() {
             cutoff = Some((t, tr.alt_ft / 1000.0, d(tr.gamma_rad), d(tr.heading_rad)));
         }
         if let Err(e) = plant.step_frame(&cmd) {

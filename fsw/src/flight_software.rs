@@ -313,7 +313,7 @@ impl FlightSoftware {
                 });
             }
         }
-        self.telemetry.ground_safe_hold = self.ground_safe_hold;
+        self.telemetry.ground_safe_hold = self.ground_safe_hold.into();
         Ok(action)
     }
 
@@ -370,15 +370,15 @@ impl FlightSoftware {
         cmd.seq = seq;
         cmd.stamp = stamp;
         cmd.phase = phase as u8;
-        cmd.safe_mode = self.safe;
-        cmd.ignite_stage1 = d.ignite_stage1;
-        cmd.separate_stage1 = d.separate_stage1;
-        cmd.ignite_stage2 = d.ignite_stage2;
-        cmd.separate_stage2 = d.separate_stage2;
-        cmd.ignite_stage3 = d.ignite_stage3;
-        cmd.cutoff = d.cutoff;
+        cmd.safe_mode = self.safe.into();
+        cmd.ignite_stage1 = d.ignite_stage1.into();
+        cmd.separate_stage1 = d.separate_stage1.into();
+        cmd.ignite_stage2 = d.ignite_stage2.into();
+        cmd.separate_stage2 = d.separate_stage2.into();
+        cmd.ignite_stage3 = d.ignite_stage3.into();
+        cmd.cutoff = d.cutoff.into();
         self.telemetry.phase = phase as u8;
-        self.telemetry.safe_mode = self.safe;
+        self.telemetry.safe_mode = self.safe.into();
         cmd
     }
 
@@ -496,7 +496,7 @@ impl FlightSoftware {
         // Believed thrust: the profile's, for engines the plant reports burning.
         let mut thrust = guid.thrust_lbf;
         for (t_lbf, on) in thrust.iter_mut().zip(f.engine_on) {
-            if !on {
+            if !on.is_set() {
                 *t_lbf = 0.0;
             }
         }

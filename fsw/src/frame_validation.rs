@@ -1,8 +1,13 @@
 //! Input validation of one sensor frame, inside the cycle: non-finite values, values outside
 //! their physical range, a repeated or backward sequence number, a stamp that does not advance
 //! or that disagrees with the sequence step (a jump). Pure and allocation-free.
+//!
+//! A frame whose bytes are not a message (an `engine_on` flag byte other than 0/1, a non-zero
+//! padding byte: [`zulu_msgs::WireCheck`]) never reaches the FSW process's flight computer:
+//! the bus refuses it and the loop counts it by cause (`fsw_stats.json` `bus_rejected`). Here
+//! it is out of range, the library's own guard for any other caller.
 
-use zulu_msgs::SensorFrame;
+use zulu_msgs::{SensorFrame, WireCheck};
 
 use crate::SensorLimits;
 
@@ -87,7 +92,8 @@ pub fn check_frame(
         && f.nav_heading_rad.abs() <= 2.0 * PI + eps
         && within(&f.gimbal_pitch_rad, lim.gimbal_max_rad)
         && within(&f.gimbal_yaw_rad, lim.gimbal_max_rad)
-        && (1..=3).contains(&f.stage))
+        && (1..=3).contains(&f.stage)
+        && f.wire_check().is_ok())
     {
         return Err(Rejection::OutOfRange);
     }
@@ -165,6 +171,12 @@ mod tests {
         );
         let mut f = frame(11, 0.11);
         f.stage = 0;
+        assert_eq!(
+            check_frame(&f, a, &lim, &rules()),
+            Err(Rejection::OutOfRange)
+        );
+        let mut f = frame(11, 0.11);
+        f.engine_on[1] = zulu_msgs::Flag::from_byte(2);
         assert_eq!(
             check_frame(&f, a, &lim, &rules()),
             Err(Rejection::OutOfRange)

@@ -2,7 +2,7 @@
 //! what it asks for, or why it is refused. Pure and allocation-free; the FSW applies an
 //! accepted command at a frame boundary ([`crate::FlightSoftware::apply_ground_command`]).
 
-use zulu_msgs::{GroundCommand, GroundCommandCode, Time};
+use zulu_msgs::{GroundCommand, GroundCommandCode, Time, WireCheck};
 
 /// Largest heading change a ground command may ask for (deg): the range the launch config
 /// allows for the planned maneuver (`[fsw] heading_change_deg`).
@@ -49,14 +49,17 @@ pub struct GroundContext {
 }
 
 /// Checks `cmd`: values first (non-finite, code, range), then its sequence number, then its
-/// age, so a retransmitted command is a duplicate however old it is.
+/// age, so a retransmitted command is a duplicate however old it is. A command whose bytes are
+/// not a message (a non-zero padding byte: [`zulu_msgs::WireCheck`]) is out of range here; the
+/// bus refuses it before (counted by cause in `bus_rejected`), this is the library's own guard
+/// for any other caller.
 ///
 /// ```
 /// use zulu_fsw::ground_command::{check_ground_command, GroundAction, GroundContext};
 /// use zulu_msgs::{GroundCommand, GroundCommandCode, Time};
 /// let ctx = GroundContext { last_seq: None, now: Some(Time::from_secs_f64(20.0)), max_age_s: 5.0 };
 /// let cmd = GroundCommand { seq: 1, stamp: Time::from_secs_f64(19.5),
-///     code: GroundCommandCode::SafeModeEnter as u8, heading_change_rad: 0.0 };
+///     code: GroundCommandCode::SafeModeEnter as u8, heading_change_rad: 0.0, ..Default::default() };
 /// assert_eq!(check_ground_command(&cmd, &ctx), Ok(GroundAction::EnterSafeMode));
 /// ```
 pub fn check_ground_command(
@@ -69,7 +72,10 @@ pub fn check_ground_command(
     let code = GroundCommandCode::from_u8(cmd.code).ok_or(GroundRejection::UnknownCode)?;
     let stamp_ok = cmd.stamp.sec >= 0 && cmd.stamp.nanosec < 1_000_000_000;
     let change_ok = cmd.heading_change_rad.abs() <= HEADING_CHANGE_MAX_DEG.to_radians() + 1e-12;
-    if !stamp_ok || (code == GroundCommandCode::HeadingChange && !change_ok) {
+    if !stamp_ok
+        || (code == GroundCommandCode::HeadingChange && !change_ok)
+        || cmd.wire_check().is_err()
+    {
         return Err(GroundRejection::OutOfRange);
     }
     match ctx.last_seq {
@@ -112,6 +118,7 @@ mod tests {
             stamp: Time::from_secs_f64(t_s),
             code: code as u8,
             heading_change_rad: 0.0,
+            ..Default::default()
         }
     }
 

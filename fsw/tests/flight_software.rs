@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use zulu_fsw::{FlightSoftware, FswConfig};
-use zulu_msgs::{ActuatorCommand, FlightPhase};
+use zulu_msgs::{ActuatorCommand, Flag, FlightPhase};
 
 #[test]
 fn new_rejects_a_bad_config() {
@@ -61,29 +61,34 @@ fn nominal_sequence_transitions_and_latching() {
         }
         // Latched: once set, every discrete stays set.
         for (a, b) in [
-            (prev.ignite_stage1, c.ignite_stage1),
-            (prev.separate_stage1, c.separate_stage1),
-            (prev.ignite_stage2, c.ignite_stage2),
-            (prev.separate_stage2, c.separate_stage2),
-            (prev.ignite_stage3, c.ignite_stage3),
-            (prev.cutoff, c.cutoff),
+            (prev.ignite_stage1.is_set(), c.ignite_stage1.is_set()),
+            (prev.separate_stage1.is_set(), c.separate_stage1.is_set()),
+            (prev.ignite_stage2.is_set(), c.ignite_stage2.is_set()),
+            (prev.separate_stage2.is_set(), c.separate_stage2.is_set()),
+            (prev.ignite_stage3.is_set(), c.ignite_stage3.is_set()),
+            (prev.cutoff.is_set(), c.cutoff.is_set()),
         ] {
             assert!(!a || b, "k {k}: a discrete command dropped");
         }
         let t = k as f64 * 0.01;
         match k {
-            499 => assert!(!c.ignite_stage1 && c.phase == FlightPhase::Drift as u8),
-            500 => assert!(c.ignite_stage1 && c.phase == FlightPhase::Stage1 as u8),
-            9050 => assert!(!c.ignite_stage2),
+            499 => assert!(!c.ignite_stage1.is_set() && c.phase == FlightPhase::Drift as u8),
+            500 => assert!(c.ignite_stage1.is_set() && c.phase == FlightPhase::Stage1 as u8),
+            9050 => assert!(!c.ignite_stage2.is_set()),
             9051 => assert!(
-                c.ignite_stage2 && !c.separate_stage1,
+                c.ignite_stage2.is_set() && !c.separate_stage1.is_set(),
                 "stage-2 ignition before separation"
             ),
-            9120 => assert!(c.separate_stage1 && c.phase == FlightPhase::Stage2 as u8),
+            9120 => assert!(c.separate_stage1.is_set() && c.phase == FlightPhase::Stage2 as u8),
             17_000 => assert!(
-                c.separate_stage2 && c.ignite_stage3 && c.phase == FlightPhase::Stage3 as u8
+                c.separate_stage2.is_set()
+                    && c.ignite_stage3.is_set()
+                    && c.phase == FlightPhase::Stage3 as u8
             ),
-            31_010 => assert!(c.cutoff && c.phase == FlightPhase::Coast as u8, "t {t}"),
+            31_010 => assert!(
+                c.cutoff.is_set() && c.phase == FlightPhase::Coast as u8,
+                "t {t}"
+            ),
             _ => {}
         }
         prev = c;
@@ -216,7 +221,7 @@ fn validation_counters_hold_and_safe_mode() {
         let c = fsw.step(&f);
         assert_eq!(c.gimbal_pitch_cmd_rad, held.gimbal_pitch_cmd_rad);
         assert_eq!(c.seq, f.seq);
-        assert!(!c.safe_mode);
+        assert!(!c.safe_mode.is_set());
     }
     let tm = fsw.telemetry();
     assert_eq!(
@@ -238,23 +243,30 @@ fn validation_counters_hold_and_safe_mode() {
     // The fifth bad cycle (default max_bad_cycles = 5) enters safe mode.
     let c = fsw.step(&stale);
     assert_eq!(fsw.telemetry().rejected_stale, 1);
-    assert!(c.safe_mode && fsw.is_safe());
+    assert!(c.safe_mode.is_set() && fsw.is_safe());
     assert_eq!(c.phase, FlightPhase::Safe as u8);
     assert_eq!(c.gimbal_pitch_cmd_rad, [mount(); 3]);
     assert_eq!(c.gimbal_yaw_cmd_rad, [0.0; 3]);
     assert_eq!(c.rcs_throttle, [0.0; 2]);
-    assert!(c.ignite_stage1, "latched discretes survive safe mode");
+    assert!(
+        c.ignite_stage1.is_set(),
+        "latched discretes survive safe mode"
+    );
     assert_eq!(fsw.last_transition().unwrap().to, FlightPhase::Safe);
     // A time jump (data resume 2 s later): accepted in safe mode (monotonic), and after
     // recovery_good_cycles = 10 good frames control resumes in the mission phase.
     let base = last_good_seq + 300;
     for i in 0..9 {
         let c = fsw.step(&frame(base + i));
-        assert!(c.safe_mode, "still safe after {} good frames", i + 1);
+        assert!(
+            c.safe_mode.is_set(),
+            "still safe after {} good frames",
+            i + 1
+        );
     }
     let c = fsw.step(&frame(base + 9));
     assert!(
-        !c.safe_mode && c.phase == FlightPhase::Stage1 as u8,
+        !c.safe_mode.is_set() && c.phase == FlightPhase::Stage1 as u8,
         "{c:?}"
     );
     assert_eq!(fsw.last_transition().unwrap().from, FlightPhase::Safe);
@@ -275,11 +287,11 @@ fn missing_frames_count_as_stale_and_lead_to_safe_mode() {
             (700, held.gimbal_pitch_cmd_rad),
             "held, answering the last frame"
         );
-        assert!(!c.safe_mode);
+        assert!(!c.safe_mode.is_set());
         assert_eq!(fsw.telemetry().rejected_stale, i);
     }
     let c = fsw.step_without_frame();
-    assert!(c.safe_mode && c.phase == FlightPhase::Safe as u8);
+    assert!(c.safe_mode.is_set() && c.phase == FlightPhase::Safe as u8);
     assert_eq!(c.gimbal_pitch_cmd_rad, [mount(); 3]);
 }
 
@@ -296,7 +308,7 @@ fn latching_safe_mode_never_recovers() {
     fsw.step(&frame(0));
     assert!(fsw.is_safe());
     for k in 1..200 {
-        assert!(fsw.step(&frame(k)).safe_mode);
+        assert!(fsw.step(&frame(k)).safe_mode.is_set());
     }
 }
 
@@ -358,7 +370,8 @@ fn fuzz_random_frames_never_panic_nor_exceed_limits() {
                 rng.next().is_multiple_of(2),
                 rng.next().is_multiple_of(2),
                 rng.next().is_multiple_of(2),
-            ];
+            ]
+            .map(Flag::new);
             f.stage = (rng.next() % 5) as u8;
             f
         };

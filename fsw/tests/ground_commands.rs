@@ -15,6 +15,7 @@ fn command(seq: u64, t_s: f64, code: GroundCommandCode) -> GroundCommand {
         stamp: Time::from_secs_f64(t_s),
         code: code as u8,
         heading_change_rad: 0.0,
+        ..Default::default()
     }
 }
 
@@ -36,26 +37,29 @@ fn safe_mode_entered_by_the_ground_is_held_until_the_ground_releases_it() {
     );
     // The very next frame is answered safe: gimbals at the mount, RCS off, phase Safe.
     let c = fsw.step(&frame(1000));
-    assert!(c.safe_mode && c.phase == FlightPhase::Safe as u8, "{c:?}");
+    assert!(
+        c.safe_mode.is_set() && c.phase == FlightPhase::Safe as u8,
+        "{c:?}"
+    );
     assert_eq!(c.gimbal_pitch_cmd_rad, [mount(); 3]);
     assert_eq!(c.rcs_throttle, [0.0; 2]);
-    assert!(c.ignite_stage1, "latched discretes stay");
+    assert!(c.ignite_stage1.is_set(), "latched discretes stay");
     let tm = fsw.telemetry();
     assert_eq!((tm.ground_accepted, tm.ground_last_seq), (1, 7));
-    assert!(tm.ground_safe_hold && tm.safe_mode);
+    assert!(tm.ground_safe_hold.is_set() && tm.safe_mode.is_set());
     // Good data for far longer than recovery_good_cycles (10): still safe, held.
     for k in 1001..1300 {
-        assert!(fsw.step(&frame(k)).safe_mode, "k {k}");
+        assert!(fsw.step(&frame(k)).safe_mode.is_set(), "k {k}");
     }
     assert_eq!(
         fsw.apply_ground_command(&command(8, 12.99, GroundCommandCode::SafeModeExit)),
         Ok(GroundAction::ReleaseSafeMode)
     );
-    assert!(!fsw.telemetry().ground_safe_hold);
+    assert!(!fsw.telemetry().ground_safe_hold.is_set());
     // Released after hundreds of good frames: control resumes at the next one.
     let c = fsw.step(&frame(1300));
     assert!(
-        !c.safe_mode && c.phase == FlightPhase::Stage1 as u8,
+        !c.safe_mode.is_set() && c.phase == FlightPhase::Stage1 as u8,
         "{c:?}"
     );
     assert_eq!(fsw.telemetry().ground_accepted, 2);
@@ -78,7 +82,7 @@ fn a_release_does_not_lift_a_latching_safe_mode() {
     fsw.apply_ground_command(&command(2, 6.0, GroundCommandCode::SafeModeExit))
         .unwrap();
     for k in 601..700 {
-        assert!(fsw.step(&frame(k)).safe_mode, "k {k}");
+        assert!(fsw.step(&frame(k)).safe_mode.is_set(), "k {k}");
     }
 }
 
@@ -198,7 +202,7 @@ fn before_the_first_frame_there_is_no_time_to_check_a_command_against() {
         Err(GroundRejection::Stale)
     );
     assert_eq!(fsw.telemetry().ground_rejected_stale, 1);
-    assert!(!fsw.step(&frame(0)).safe_mode);
+    assert!(!fsw.step(&frame(0)).safe_mode.is_set());
     // Once the FSW has a time, the same seq is accepted (rejections do not consume it).
     assert!(fsw
         .apply_ground_command(&command(1, 0.0, GroundCommandCode::SafeModeEnter))
@@ -258,6 +262,7 @@ fn random_ground_commands_never_panic_nor_command_out_of_limits() {
                 } else {
                     ((next() % 1000) as f64 / 1000.0 - 0.5) * 0.5
                 },
+                ..Default::default()
             };
             let _ = fsw.apply_ground_command(&cmd);
             outcomes += 1;

@@ -80,6 +80,7 @@ fn step_never_allocates() {
             stamp: now,
             code,
             heading_change_rad: 0.01,
+            ..Default::default()
         };
         sink += fsw.apply_ground_command(&g).is_ok() as u8 as f64;
     }

@@ -57,7 +57,7 @@ fn in_process() -> (f64, f64, f64) {
         let cmd = fsw.step(&frame);
         let t = truth.stamp.as_secs_f64();
         plant.step_frame(&cmd).expect("plant step");
-        if cmd.cutoff && cutoff_t.is_none() {
+        if cmd.cutoff.is_set() && cutoff_t.is_none() {
             cutoff_t = Some(t);
         }
         if cutoff_t.is_some_and(|c| t >= c + 2.0 - 1e-9) || t >= 330.0 {

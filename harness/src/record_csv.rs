@@ -284,6 +284,7 @@ pub fn remove_run_records(dir: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use zulu_msgs::Flag;
     use zulu_msgs::{ActuatorCommand, FswTelemetry, Time};
     use zulu_runtime::record::RecordSink;
 
@@ -372,13 +373,13 @@ mod tests {
                     seq: k,
                     stamp: Time::from_secs_f64(k as f64 * 0.01),
                     alpha_est_rad: bits(&mut x),
-                    safe_mode: k % 7 == 0,
+                    safe_mode: Flag::new(k % 7 == 0),
                     ..Default::default()
                 },
                 command: ActuatorCommand {
                     seq: k,
                     gimbal_pitch_cmd_rad: [bits(&mut x), 0.5, -1e300],
-                    cutoff: k == 299,
+                    cutoff: Flag::new(k == 299),
                     ..Default::default()
                 },
             })
@@ -461,6 +462,7 @@ mod tests {
                     stamp: Time::from_secs_f64(19.5),
                     code,
                     heading_change_rad: -0.05,
+                    ..Default::default()
                 },
                 verdict: GroundCommandVerdict {
                     seq: 1 + k as u64,
@@ -468,6 +470,7 @@ mod tests {
                     command_seq: 10 + k as u64,
                     command_code: code,
                     code: verdict,
+                    ..Default::default()
                 },
             })
             .collect();

@@ -1,9 +1,11 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::{Time, ENGINE_SLOTS, RCS_JETS};
+use crate::wire::{check_flags, WireCheck, WireFault};
+use crate::{Flag, Time, ENGINE_SLOTS, RCS_JETS};
 
 /// FSW to plant, once per FSW frame: the answer to sensor frame `seq`.
 ///
@@ -22,7 +24,19 @@ use crate::{Time, ENGINE_SLOTS, RCS_JETS};
 /// `dy1 = mount + Kml2 q_dot + Kml1 p_dot`, engine 2 (right) `dy2 = mount + Kml2 q_dot - Kml1 p_dot`.
 /// An RCS throttle `u` in -1..1 is a force of `u * 800 lbf` along **+z body** at the jet.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -40,19 +54,41 @@ pub struct ActuatorCommand {
     /// RCS jet throttles, -1..1 = -/+800 lbf along body z (seed section 1.2).
     pub rcs_throttle: [f64; RCS_JETS],
     /// Ignite the two stage-1 engines (slots 0, 1).
-    pub ignite_stage1: bool,
+    pub ignite_stage1: Flag,
     /// Separate the two side boosters.
-    pub separate_stage1: bool,
+    pub separate_stage1: Flag,
     /// Ignite the stage-2 core engine (slot 2).
-    pub ignite_stage2: bool,
+    pub ignite_stage2: Flag,
     /// Separate stage 2.
-    pub separate_stage2: bool,
+    pub separate_stage2: Flag,
     /// Ignite the stage-3 engine (slot 2 after the second separation).
-    pub ignite_stage3: bool,
+    pub ignite_stage3: Flag,
     /// Cut off the running engine (orbit insertion).
-    pub cutoff: bool,
+    pub cutoff: Flag,
     /// The FSW's phase when it produced this command ([`crate::FlightPhase`] as u8).
     pub phase: u8,
     /// True while the FSW is in safe mode.
-    pub safe_mode: bool,
+    pub safe_mode: Flag,
+}
+
+impl ActuatorCommand {
+    /// The discrete commands and the safe-mode flag, in field order.
+    pub fn flags(&self) -> [Flag; 7] {
+        [
+            self.ignite_stage1,
+            self.separate_stage1,
+            self.ignite_stage2,
+            self.separate_stage2,
+            self.ignite_stage3,
+            self.cutoff,
+            self.safe_mode,
+        ]
+    }
+}
+
+/// 88 bytes, no alignment gap: only the flags can be malformed.
+impl WireCheck for ActuatorCommand {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_flags(&self.flags())
+    }
 }

@@ -1,14 +1,28 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::Time;
+use crate::wire::{check_flags, check_padding, WireCheck, WireFault};
+use crate::{Flag, Padding, Time};
 
 /// FSW to ground, once per FSW frame (decimated for ROS 2): estimates, commands, demands,
 /// mode and the counters a flight-computer qualification asks for.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -22,7 +36,10 @@ pub struct FswTelemetry {
     /// [`crate::FlightPhase`] as u8.
     pub phase: u8,
     /// True while in safe mode.
-    pub safe_mode: bool,
+    pub safe_mode: Flag,
+    /// Alignment gap before the first f64 (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<6>,
     /// Angle-of-attack estimate (rad).
     pub alpha_est_rad: f64,
     /// Sideslip estimate (rad).
@@ -55,6 +72,9 @@ pub struct FswTelemetry {
     pub rejected_stale: u64,
     /// Bad cycles in a row right now (safe mode after the configured number).
     pub consecutive_bad: u32,
+    /// Alignment gap before the next u64 (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad1: Padding<4>,
     /// Cycles that ended after their next release time (real-time mode).
     pub overruns: u64,
     /// Frames skipped: a newer sensor frame replaced one the FSW never processed.
@@ -89,5 +109,15 @@ pub struct FswTelemetry {
     /// Ground commands rejected because their stamp was too far from the FSW's time.
     pub ground_rejected_stale: u64,
     /// True while a ground command holds safe mode (until the ground releases it).
-    pub ground_safe_hold: bool,
+    pub ground_safe_hold: Flag,
+    /// Alignment gap to the 8-byte size (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad2: Padding<7>,
+}
+
+impl WireCheck for FswTelemetry {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_flags(&[self.safe_mode, self.ground_safe_hold])?;
+        check_padding(self._pad0.is_zero() && self._pad1.is_zero() && self._pad2.is_zero())
+    }
 }

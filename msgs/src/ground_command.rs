@@ -1,9 +1,11 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::Time;
+use crate::wire::{check_padding, WireCheck, WireFault};
+use crate::{Padding, Time};
 
 /// What a [`GroundCommand`] asks of the FSW, carried as a `u8` in [`GroundCommand::code`]
 /// (ROS 2 has no enums: `uint8` with named constants `CODE_*` in `GroundCommand.msg`).
@@ -62,7 +64,19 @@ impl GroundCommandCode {
 /// `seq` equal to (duplicate) or below (out of order) the last accepted one, and a stamp more
 /// than `[fsw] ground_command_max_age_s` away from the FSW's time (stale).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -75,7 +89,16 @@ pub struct GroundCommand {
     pub stamp: Time,
     /// What to do: [`GroundCommandCode`] as u8.
     pub code: u8,
+    /// Alignment gap before `heading_change_rad` (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<7>,
     /// `HeadingChange` only: the new heading change from the reference flight direction
     /// (rad, + = right), within the FSW's maneuver limit (10 deg); must be finite for any code.
     pub heading_change_rad: f64,
+}
+
+impl WireCheck for GroundCommand {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_padding(self._pad0.is_zero())
+    }
 }

@@ -1,9 +1,11 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::Time;
+use crate::wire::{check_padding, WireCheck, WireFault};
+use crate::{Padding, Time};
 
 /// What the FSW made of a ground command, carried as a `u8` in
 /// [`GroundCommandVerdict::code`] (`VERDICT_*` constants in `GroundCommandVerdict.msg`):
@@ -68,7 +70,19 @@ impl GroundVerdictCode {
 /// command (`fsw_ground_commands.csv`) and written to `flight.mcap` on
 /// `/zulu/ground_command_verdict`. Not published on the bus.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -86,4 +100,13 @@ pub struct GroundCommandVerdict {
     pub command_code: u8,
     /// [`GroundVerdictCode`] as u8.
     pub code: u8,
+    /// Alignment gap to the 8-byte size (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<6>,
+}
+
+impl WireCheck for GroundCommandVerdict {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_padding(self._pad0.is_zero())
+    }
 }

@@ -1,9 +1,11 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::Time;
+use crate::wire::{check_padding, WireCheck, WireFault};
+use crate::{Padding, Time};
 
 /// Which process a [`Health`] message comes from.
 #[repr(u8)]
@@ -29,7 +31,19 @@ pub enum NodeState {
 
 /// Heartbeat of each process, at a low rate (and on every state change).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -46,6 +60,9 @@ pub struct Health {
     pub node: u8,
     /// [`NodeState`] as u8.
     pub state: u8,
+    /// Alignment gap before `peer_last_seq` (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<6>,
     /// Last sequence number received from the peer.
     pub peer_last_seq: u64,
     /// Frames received from the peer.
@@ -56,4 +73,10 @@ pub struct Health {
     pub peer_timeouts: u64,
     /// Times a lost peer came back.
     pub peer_recoveries: u64,
+}
+
+impl WireCheck for Health {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_padding(self._pad0.is_zero())
+    }
 }

@@ -3,6 +3,11 @@
 //! Every message is one `#[repr(C)]` struct that is, at the same time,
 //! * an iceoryx2 `ZeroCopySend` payload (feature `iceoryx2`): plain old data, fixed size, no
 //!   pointers, so the shared-memory bus moves it without serialising;
+//! * valid for every bit pattern and free of implicit padding, proven by the compiler through
+//!   zerocopy's `FromBytes` and `IntoBytes` derives: booleans are [`Flag`] bytes, alignment
+//!   gaps are explicit [`Padding`] fields, so another process's bytes in shared memory are
+//!   always *some* value of the type, and [`WireCheck`] says whether they are a message
+//!   (module `wire`);
 //! * a serde type whose field order is the CDR order of the ROS 2 message of the same name in
 //!   the `zulu_msgs` ament package (`msg/*.msg` beside this crate). A test parses the `.msg`
 //!   files and fails if a field name, type or order differs from the structs here.
@@ -21,6 +26,7 @@ mod phase;
 mod plant_truth;
 mod sensor_frame;
 mod time;
+mod wire;
 
 pub use actuator_command::ActuatorCommand;
 pub use fsw_telemetry::FswTelemetry;
@@ -31,6 +37,7 @@ pub use phase::FlightPhase;
 pub use plant_truth::PlantTruth;
 pub use sensor_frame::SensorFrame;
 pub use time::Time;
+pub use wire::{check_flags, check_padding, Flag, Padding, WireCheck, WireFault};
 
 /// Engine slots on the bus. Slot 0 and 1 are the stage-1 side boosters (engines 1 and 2),
 /// slot 2 is "engine 3": the core engine in stage 2 and the upper-stage engine in stage 3,

@@ -1,14 +1,28 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::{Time, ENGINE_SLOTS, RCS_JETS};
+use crate::wire::{check_padding, WireCheck, WireFault};
+use crate::{Padding, Time, ENGINE_SLOTS, RCS_JETS};
 
 /// Plant to ground: the true vehicle state, for logging and monitoring. The FSW never
 /// subscribes to it.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -21,6 +35,9 @@ pub struct PlantTruth {
     pub stamp: Time,
     /// Stage flying: 1, 2 or 3.
     pub stage: u8,
+    /// Alignment gap before `pos_eci_ft` (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<7>,
     /// Inertial position, ECI (ft).
     pub pos_eci_ft: [f64; 3],
     /// Inertial velocity, ECI (ft/s).
@@ -65,4 +82,10 @@ pub struct PlantTruth {
     pub accel_ft_s2: [f64; 3],
     /// Wind velocity in local NED at the vehicle (ft/s).
     pub wind_ned_ft_s: [f64; 3],
+}
+
+impl WireCheck for PlantTruth {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_padding(self._pad0.is_zero())
+    }
 }

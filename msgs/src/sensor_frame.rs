@@ -1,16 +1,30 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::{Time, ENGINE_SLOTS};
+use crate::wire::{check_flags, check_padding, WireCheck, WireFault};
+use crate::{Flag, Padding, Time, ENGINE_SLOTS};
 
 /// Plant to FSW, once per FSW frame: what the flight computer's sensors read.
 ///
 /// Body axes are the seed's: x forward along the vehicle axis, y right, z down. The
 /// navigation solution is relative to the local NED frame at the vehicle's geodetic position.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
+)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
@@ -45,7 +59,17 @@ pub struct SensorFrame {
     /// Gimbal position feedback, yaw deflection of each engine slot w.r.t. body (rad).
     pub gimbal_yaw_rad: [f64; ENGINE_SLOTS],
     /// Engine running (thrust above the ignition threshold), per slot.
-    pub engine_on: [bool; ENGINE_SLOTS],
+    pub engine_on: [Flag; ENGINE_SLOTS],
     /// Stage currently flying: 1, 2 or 3.
     pub stage: u8,
+    /// Alignment gap to the 8-byte size (shared memory only; not in CDR).
+    #[serde(skip)]
+    pub _pad0: Padding<4>,
+}
+
+impl WireCheck for SensorFrame {
+    fn wire_check(&self) -> Result<(), WireFault> {
+        check_flags(&self.engine_on)?;
+        check_padding(self._pad0.is_zero())
+    }
 }

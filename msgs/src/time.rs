@@ -1,4 +1,5 @@
 use serde::{Deserialize, Serialize};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout};
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
@@ -9,7 +10,21 @@ use iceoryx2::prelude::ZeroCopySend;
 /// carrier aircraft), so ROS tools running on `/clock` line the topics up with `flight.csv`.
 #[repr(C)]
 #[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    FromBytes,
+    IntoBytes,
+    Immutable,
+    KnownLayout,
 )]
 #[cfg_attr(
     feature = "iceoryx2",
@@ -45,5 +60,13 @@ impl Time {
     /// The stamp as signed nanoseconds.
     pub fn as_nanos(self) -> i64 {
         self.sec as i64 * 1_000_000_000 + self.nanosec as i64
+    }
+}
+
+/// Two 4-byte integers, no gap: every byte pattern is a stamp (its range is the receiver's
+/// check: `nanosec` below 1e9).
+impl crate::WireCheck for Time {
+    fn wire_check(&self) -> Result<(), crate::WireFault> {
+        Ok(())
     }
 }

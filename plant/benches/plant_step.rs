@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::zulu_like;
 use zulu_plant::dynamics::{self, StepInput};
 use zulu_plant::{Plant, PlantConfig};
@@ -20,7 +20,7 @@ fn command(k: u64) -> ActuatorCommand {
     ActuatorCommand {
         gimbal_pitch_cmd_rad: [MOUNT + wiggle, MOUNT - wiggle, MOUNT],
         gimbal_yaw_cmd_rad: [wiggle, wiggle, 0.0],
-        ignite_stage1: true,
+        ignite_stage1: Flag::TRUE,
         ..Default::default()
     }
 }
@@ -30,7 +30,7 @@ fn powered_plant(vehicle: zulu_plant::VehicleModel, config: PlantConfig) -> Plan
     let mut p = Plant::from_model(vehicle, config, 0.01).unwrap();
     for k in 0..3000 {
         let mut c = command(k);
-        c.ignite_stage1 = k >= 500;
+        c.ignite_stage1 = Flag::new(k >= 500);
         p.step_frame(&c).unwrap();
     }
     p

@@ -8,7 +8,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::zulu_like;
 use zulu_plant::dynamics::{self, StepInput};
 use zulu_plant::{Plant, PlantConfig, VehicleModel};
@@ -27,7 +27,7 @@ fn command(k: u64) -> ActuatorCommand {
     ActuatorCommand {
         gimbal_pitch_cmd_rad: [mount + wiggle, mount - wiggle, mount],
         gimbal_yaw_cmd_rad: [wiggle, wiggle, 0.0],
-        ignite_stage1: k >= 500,
+        ignite_stage1: Flag::new(k >= 500),
         ..Default::default()
     }
 }

@@ -15,6 +15,9 @@
 //! * `cutoff`: while set, every lit engine is shut down, permanently.
 //!
 //! A FSW that never raises `separate_stage1` flies stage 1 for ever.
+//!
+//! A level is set when its flag byte is 1 ([`zulu_msgs::Flag::is_set`]); the plant process
+//! refuses any command with a flag byte other than 0/1 before it gets here.
 
 use zulu_msgs::{ActuatorCommand, ENGINE_SLOTS};
 
@@ -26,17 +29,17 @@ pub fn apply_events(model: &Model, state: &PlantState, cmd: &ActuatorCommand) ->
     let mut s = *state;
     let t = s.t_s;
     // Separations first: an ignition raised in the same frame belongs to the new stack.
-    if cmd.separate_stage1 && !s.events.separate_stage1 && s.stage == 0 {
+    if cmd.separate_stage1.is_set() && !s.events.separate_stage1 && s.stage == 0 {
         s.events.separate_stage1 = true;
         separate(model, &mut s);
-    } else if cmd.separate_stage2 && !s.events.separate_stage2 && s.stage == 1 {
+    } else if cmd.separate_stage2.is_set() && !s.events.separate_stage2 && s.stage == 1 {
         s.events.separate_stage2 = true;
         separate(model, &mut s);
     }
     let requests = [
-        (0, cmd.ignite_stage1 && !s.events.ignite_stage1),
-        (1, cmd.ignite_stage2 && !s.events.ignite_stage2),
-        (2, cmd.ignite_stage3 && !s.events.ignite_stage3),
+        (0, cmd.ignite_stage1.is_set() && !s.events.ignite_stage1),
+        (1, cmd.ignite_stage2.is_set() && !s.events.ignite_stage2),
+        (2, cmd.ignite_stage3.is_set() && !s.events.ignite_stage3),
     ];
     for (stage, requested) in requests {
         if !requested {
@@ -60,7 +63,7 @@ pub fn apply_events(model: &Model, state: &PlantState, cmd: &ActuatorCommand) ->
             }
         }
     }
-    if cmd.cutoff {
+    if cmd.cutoff.is_set() {
         for e in s.engines.iter_mut() {
             if e.ignition_time_s.is_some() && !e.cut_off {
                 e.cut_off = true;

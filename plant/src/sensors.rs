@@ -9,7 +9,7 @@
 //! * Gimbal feedback: actual actuator positions; `engine_on` when thrust > 0.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use zulu_msgs::{PlantTruth, SensorFrame, Time, ENGINE_SLOTS};
+use zulu_msgs::{Flag, Padding, PlantTruth, SensorFrame, Time, ENGINE_SLOTS};
 
 use crate::dynamics::{derivative, substep_frame, Loads};
 use crate::env::earth::{self, FT_PER_NMI, WGS84_A_FT};
@@ -145,9 +145,9 @@ fn sensor_frame(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> Sen
     let e = &s.sensor_errors;
     let w = s.body.omega_body_rad_s;
     let (gp, gy) = engine_positions(s);
-    let mut engine_on = [false; ENGINE_SLOTS];
+    let mut engine_on = [Flag::FALSE; ENGINE_SLOTS];
     for k in 0..ENGINE_SLOTS {
-        engine_on[k] = l.thrust_lbf[k] > 0.0;
+        engine_on[k] = Flag::new(l.thrust_lbf[k] > 0.0);
     }
     SensorFrame {
         seq: s.frame,
@@ -166,6 +166,7 @@ fn sensor_frame(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> Sen
         gimbal_yaw_rad: gy,
         engine_on,
         stage: s.stage as u8 + 1,
+        _pad0: Padding::ZERO,
     }
 }
 
@@ -185,6 +186,7 @@ fn truth_record(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> Pla
         seq: s.frame,
         stamp: Time::from_secs_f64(s.t_s),
         stage: s.stage as u8 + 1,
+        _pad0: Padding::ZERO,
         pos_eci_ft: [rb.r_eci_ft.x, rb.r_eci_ft.y, rb.r_eci_ft.z],
         vel_eci_ft_s: [rb.v_eci_ft_s.x, rb.v_eci_ft_s.y, rb.v_eci_ft_s.z],
         quat_body_to_eci: [q.w, q.i, q.j, q.k],

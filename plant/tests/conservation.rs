@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use nalgebra::{UnitQuaternion, Vector3};
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::{zulu_like, LinearAero, LinearMass};
 use zulu_plant::dynamics::{self, inertia_tensor, StepInput};
 use zulu_plant::env::earth::WGS84_A_FT;
@@ -185,7 +185,7 @@ fn spin_with_mass_flow_keeps_ixx_p() {
     v.release.omega_body_rad_s = [1.0, 0.0, 0.0];
     let mut plant = Plant::from_model(v, PlantConfig::default(), 0.01).unwrap();
     let cmd = ActuatorCommand {
-        ignite_stage2: true,
+        ignite_stage2: Flag::TRUE,
         ..Default::default()
     };
     let ixx =

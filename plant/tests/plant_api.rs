@@ -1,7 +1,7 @@
 //! The frame-level API on the analytic Zulu-like vehicle: staging only on command, exact
 //! jettisoned masses, typed errors for bad input, bit-exact determinism, actuator limits.
 
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::zulu_like;
 use zulu_plant::config::GustConfig;
 use zulu_plant::{Plant, PlantConfig, PlantError};
@@ -25,11 +25,11 @@ fn neutral() -> ActuatorCommand {
 /// given times (None = never). Returns the command for time `t`.
 fn fsw(t: f64, sep1: Option<f64>, sep2: Option<f64>) -> ActuatorCommand {
     let mut c = neutral();
-    c.ignite_stage1 = t >= 5.0;
-    c.separate_stage1 = sep1.is_some_and(|s| t >= s);
-    c.ignite_stage2 = sep1.is_some_and(|s| t >= s);
-    c.separate_stage2 = sep2.is_some_and(|s| t >= s);
-    c.ignite_stage3 = sep2.is_some_and(|s| t >= s);
+    c.ignite_stage1 = Flag::new(t >= 5.0);
+    c.separate_stage1 = Flag::new(sep1.is_some_and(|s| t >= s));
+    c.ignite_stage2 = Flag::new(sep1.is_some_and(|s| t >= s));
+    c.separate_stage2 = Flag::new(sep2.is_some_and(|s| t >= s));
+    c.ignite_stage3 = Flag::new(sep2.is_some_and(|s| t >= s));
     c
 }
 
@@ -62,7 +62,7 @@ fn first_frame_and_release_state() {
     );
     assert!(t.downrange_nmi.abs() < 1e-9 && t.crossrange_nmi.abs() < 1e-9);
     assert_eq!(t.thrust_lbf, [0.0; 3]);
-    assert_eq!(s.engine_on, [false; 3]);
+    assert_eq!(s.engine_on.map(Flag::is_set), [false; 3]);
     assert_eq!(s.gimbal_pitch_rad[..2], [MOUNT, MOUNT]);
     // Specific force before ignition: aero only, mostly drag (-x) and lift (-z).
     assert!(s.accel_specific_force_ft_s2[0] < 0.0 && s.accel_specific_force_ft_s2[2] < 0.0);
@@ -91,13 +91,13 @@ fn staging_drops_exactly_the_jettisoned_masses() {
         "drop {}",
         before - after
     );
-    assert!(p.sensors().engine_on[2] && !p.sensors().engine_on[0]);
+    assert!(p.sensors().engine_on[2].is_set() && !p.sensors().engine_on[0].is_set());
     assert!((p.truth().thrust_lbf[2] - 380_000.0).abs() < 1e-6);
     // Stage 2 burns out at 91.2 + 75 s; separation at 170 s drops exactly 395.4.
     run_until(&mut p, 170.0, Some(91.2), Some(170.0));
     let before = p.state().body.mass_slug;
     let mut c = fsw(p.time_s(), Some(91.2), Some(170.0));
-    c.ignite_stage3 = false; // separate only, ignite a frame later
+    c.ignite_stage3 = Flag::FALSE; // separate only, ignite a frame later
     p.step_frame(&c).unwrap();
     assert_eq!(p.sensors().stage, 3);
     assert!((before - p.state().body.mass_slug - 395.4).abs() < 1e-9);
@@ -109,11 +109,11 @@ fn staging_drops_exactly_the_jettisoned_masses() {
     assert!((p.truth().thrust_lbf[2] - 88_000.0).abs() < 1e-6);
     // Cutoff shuts it down for good.
     let mut c = fsw(p.time_s(), Some(91.2), Some(170.0));
-    c.cutoff = true;
+    c.cutoff = Flag::TRUE;
     p.step_frame(&c).unwrap();
     assert_eq!(p.truth().thrust_lbf, [0.0; 3]);
     let m = p.state().body.mass_slug;
-    c.cutoff = false;
+    c.cutoff = Flag::FALSE;
     p.step_frame(&c).unwrap();
     assert_eq!(p.truth().thrust_lbf, [0.0; 3]);
     assert_eq!(p.state().body.mass_slug, m);
@@ -126,8 +126,8 @@ fn no_separation_without_the_command() {
     let mut p = plant(PlantConfig::default());
     while p.time_s() < 120.0 {
         let mut c = fsw(p.time_s(), None, None);
-        c.ignite_stage3 = p.time_s() > 100.0;
-        c.separate_stage2 = p.time_s() > 100.0; // not applicable while stage 1 flies
+        c.ignite_stage3 = Flag::new(p.time_s() > 100.0);
+        c.separate_stage2 = Flag::new(p.time_s() > 100.0); // not applicable while stage 1 flies
         p.step_frame(&c).unwrap();
         assert_eq!(p.sensors().stage, 1, "separated at {}", p.time_s());
     }
@@ -152,9 +152,9 @@ fn core_engine_ignites_before_separation_and_keeps_burning() {
     let mut p = plant(PlantConfig::default());
     let cmd = |t: f64| {
         let mut c = fsw(t, None, None);
-        c.ignite_stage2 = t >= 85.0;
-        c.separate_stage1 = t >= 91.2;
-        c.ignite_stage3 = t >= 85.0;
+        c.ignite_stage2 = Flag::new(t >= 85.0);
+        c.separate_stage1 = Flag::new(t >= 91.2);
+        c.ignite_stage3 = Flag::new(t >= 85.0);
         c
     };
     while p.time_s() < 85.0 - 1e-9 {
@@ -162,13 +162,16 @@ fn core_engine_ignites_before_separation_and_keeps_burning() {
     }
     p.step_frame(&cmd(p.time_s())).unwrap();
     assert_eq!(p.sensors().stage, 1);
-    assert_eq!(p.sensors().engine_on, [true, true, true]);
+    assert_eq!(p.sensors().engine_on.map(Flag::is_set), [true, true, true]);
     assert_eq!(p.state().engines[2].ignition_time_s, Some(85.0));
     while p.time_s() < 91.2 + 0.05 {
         p.step_frame(&cmd(p.time_s())).unwrap();
     }
     assert_eq!(p.sensors().stage, 2);
-    assert_eq!(p.sensors().engine_on, [false, false, true]);
+    assert_eq!(
+        p.sensors().engine_on.map(Flag::is_set),
+        [false, false, true]
+    );
     assert_eq!(p.state().engines[2].ignition_time_s, Some(85.0));
     // The core burns 75 s from 85 s: out at 160 s; no stage-3 thrust while stage 2 flies.
     while p.time_s() < 165.0 {
@@ -188,10 +191,10 @@ fn engines_light_only_on_command() {
     }
     assert_eq!(p.state().body.mass_slug, 12_800.0);
     let mut c = neutral();
-    c.ignite_stage1 = true;
+    c.ignite_stage1 = Flag::TRUE;
     p.step_frame(&c).unwrap();
     assert_eq!(p.truth().thrust_lbf, [324_000.0, 324_000.0, 0.0]);
-    assert_eq!(p.sensors().engine_on, [true, true, false]);
+    assert_eq!(p.sensors().engine_on.map(Flag::is_set), [true, true, false]);
 }
 
 /// Bad commands are typed errors and leave the state exactly as it was.

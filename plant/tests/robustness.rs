@@ -3,7 +3,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::zulu_like;
 use zulu_plant::config::GustConfig;
 use zulu_plant::dynamics::{self, StepInput};
@@ -67,7 +67,7 @@ fn stepping_allocates_nothing() {
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         COUNTING.with(|c| c.set(true));
         for k in 0..700 {
-            cmd.ignite_stage1 = k >= 500;
+            cmd.ignite_stage1 = Flag::new(k >= 500);
             cmd.gimbal_yaw_cmd_rad[0] = 0.01 * (k as f64 * 0.1).sin();
             p.step_frame(&cmd).unwrap();
             std::hint::black_box((p.sensors(), p.truth()));
@@ -119,12 +119,12 @@ fn no_panic_on_any_input() {
             };
         }
         let bits = rng.next_u64();
-        c.ignite_stage1 = bits & 1 != 0;
-        c.separate_stage1 = bits & 2 != 0 && bits & 64 != 0;
-        c.ignite_stage2 = bits & 4 != 0;
-        c.separate_stage2 = bits & 8 != 0 && bits & 128 != 0;
-        c.ignite_stage3 = bits & 16 != 0;
-        c.cutoff = bits & 32 != 0 && bits & 256 != 0;
+        c.ignite_stage1 = Flag::new(bits & 1 != 0);
+        c.separate_stage1 = Flag::new(bits & 2 != 0 && bits & 64 != 0);
+        c.ignite_stage2 = Flag::new(bits & 4 != 0);
+        c.separate_stage2 = Flag::new(bits & 8 != 0 && bits & 128 != 0);
+        c.ignite_stage3 = Flag::new(bits & 16 != 0);
+        c.cutoff = Flag::new(bits & 32 != 0 && bits & 256 != 0);
         match p.step_frame(&c) {
             Ok(()) => ok += 1,
             Err(_) => err += 1,

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::analytic_vehicle::{zulu_like, LinearAero, LinearMass};
 use zulu_plant::config::{GustConfig, ShearConfig};
 use zulu_plant::env::earth::{FT_PER_NMI, WGS84_A_FT};
@@ -235,7 +235,7 @@ fn dispersions_do_what_they_say() {
     );
     let m0 = p.state().body.mass_slug;
     let cmd = ActuatorCommand {
-        ignite_stage1: true,
+        ignite_stage1: Flag::TRUE,
         ..neutral()
     };
     p.step_frame(&cmd).unwrap();

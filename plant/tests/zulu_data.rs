@@ -3,7 +3,7 @@
 //! flown open loop (gimbals at their mounts: the unstable vehicle tumbles, which also shows
 //! the plant stays finite and typed through any attitude).
 
-use zulu_msgs::ActuatorCommand;
+use zulu_msgs::{ActuatorCommand, Flag};
 use zulu_plant::vehicle_model::G0_FT_S2;
 use zulu_plant::{Plant, PlantConfig};
 use zulu_vehicle::VehicleData;
@@ -22,12 +22,12 @@ fn nominal(v: &VehicleData, t: f64) -> ActuatorCommand {
     let mount = v.stages[0].engines[0].mount_pitch_rad;
     ActuatorCommand {
         gimbal_pitch_cmd_rad: [mount; 3],
-        ignite_stage1: t >= tl.stage1_ignition_s,
-        ignite_stage2: t >= tl.stage2_ignition_s,
-        separate_stage1: t >= tl.stage1_separation_s,
-        separate_stage2: t >= tl.stage2_separation_s,
-        ignite_stage3: t >= tl.stage3_ignition_s,
-        cutoff: t >= tl.insertion_s,
+        ignite_stage1: Flag::new(t >= tl.stage1_ignition_s),
+        ignite_stage2: Flag::new(t >= tl.stage2_ignition_s),
+        separate_stage1: Flag::new(t >= tl.stage1_separation_s),
+        separate_stage2: Flag::new(t >= tl.stage2_separation_s),
+        ignite_stage3: Flag::new(t >= tl.stage3_ignition_s),
+        cutoff: Flag::new(t >= tl.insertion_s),
         ..Default::default()
     }
 }

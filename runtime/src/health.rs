@@ -62,6 +62,7 @@ impl HealthReporter {
             monotonic_ns: super::monotonic_ns(),
             node: self.node as u8,
             state: state as u8,
+            _pad0: zulu_msgs::Padding::ZERO,
             peer_last_seq: stats.peer_last_seq,
             frames_received: stats.frames_received,
             frames_rejected: stats.frames_rejected,

@@ -340,6 +340,7 @@ impl ser::SerializeStruct for &mut RowWriter<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use zulu_msgs::Flag;
 
     /// Flattens a serde value into (column, text) pairs.
     fn flatten(
@@ -443,7 +444,7 @@ mod tests {
     fn values_are_what_the_text_row_parses_to() {
         let mut r = crate::record_types::FswRecord::default();
         r.telemetry.seq = u64::MAX - 1; // rounds to f64 the same way as its text
-        r.telemetry.safe_mode = true;
+        r.telemetry.safe_mode = Flag::TRUE;
         r.telemetry.alpha_est_rad = -1.25e-300;
         r.command.gimbal_pitch_cmd_rad = [f64::INFINITY, -0.0, 0.1];
         r.command.stamp = zulu_msgs::Time {

@@ -8,7 +8,7 @@ use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_fsw_app::{run_fsw, FlightComputer};
 use zulu_harness::config::Mode;
 use zulu_harness::table::Table;
-use zulu_msgs::{ActuatorCommand, FswTelemetry, PlantTruth, SensorFrame, Time};
+use zulu_msgs::{ActuatorCommand, Flag, FswTelemetry, PlantTruth, SensorFrame, Time};
 use zulu_plant_app::{run_plant, PlantModel};
 use zulu_runtime::LoopConfig;
 
@@ -81,7 +81,7 @@ impl FlightComputer for EchoFsw {
     }
     fn peer_lost(&mut self) {
         self.lost += 1;
-        self.tlm.safe_mode = true;
+        self.tlm.safe_mode = Flag::TRUE;
     }
 }
 

@@ -313,7 +313,7 @@ mod mcap_readback {
                             &m.data[4..],
                         )
                         .unwrap();
-                    cutoffs += c.cutoff as u64;
+                    cutoffs += c.cutoff.is_set() as u64;
                 }
                 _ => {}
             }

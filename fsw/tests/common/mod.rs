@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 use zulu_fsw::{EstimatorTable, FswConfig, FswParams, GainTable, GuidanceProfile, TimeTable};
+use zulu_msgs::Flag;
 pub use zulu_msgs::{SensorFrame, Time};
 
 pub fn data_dir() -> std::path::PathBuf {
@@ -119,7 +120,8 @@ pub fn frame(k: u64) -> SensorFrame {
         nav_heading_rad: 0.0,
         gimbal_pitch_rad: [0.7f64.to_radians(); 3],
         gimbal_yaw_rad: [0.0; 3],
-        engine_on: on,
+        engine_on: on.map(Flag::new),
         stage,
+        ..Default::default()
     }
 }

@@ -309,6 +309,7 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use zulu_msgs::Flag;
 
     #[test]
     fn schema_has_the_time_dependency_block() {
@@ -399,7 +400,7 @@ mod tests {
                 seq: k,
                 stamp: stamp(k),
                 gimbal_pitch_cmd_rad: [k as f64 * -1e-4, 0.5, 0.25],
-                cutoff: k == 6,
+                cutoff: Flag::new(k == 6),
                 ..Default::default()
             },
         };
@@ -516,6 +517,7 @@ mod tests {
                 stamp: Time::from_secs_f64(0.005 * k as f64),
                 code: 1 + k as u8,
                 heading_change_rad: if k == 2 { f64::NAN } else { 0.01 },
+                ..Default::default()
             },
             verdict: GroundCommandVerdict {
                 seq: k + 1,
@@ -523,6 +525,7 @@ mod tests {
                 command_seq: 10 + k,
                 command_code: 1 + k as u8,
                 code: (k % 2) as u8,
+                ..Default::default()
             },
         };
         record(&dir, crate::record_csv::GROUND_COMMANDS_STEM, 3, row);
@@ -570,7 +573,7 @@ mod tests {
             seq: 0x0102,
             stamp: Time { sec: 3, nanosec: 4 },
             gimbal_pitch_cmd_rad: [1.0, 0.0, 0.0],
-            cutoff: true,
+            cutoff: Flag::TRUE,
             ..Default::default()
         };
         let b = cdr_bytes(&m).unwrap();

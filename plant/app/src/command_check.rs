@@ -1,7 +1,12 @@
 //! The plant's acceptance of an actuator command: the answer to the frame it just sent,
 //! finite, in range. Everything else is rejected and counted by cause.
+//!
+//! A command whose bytes are not a message (a flag byte other than 0/1:
+//! [`zulu_msgs::WireCheck`]) is refused by the bus before it gets here and counted by cause
+//! (`plant_stats.json` `bus_rejected`); here it is out of range, the check's own guard for any
+//! other caller.
 
-use zulu_msgs::{ActuatorCommand, FlightPhase, Time};
+use zulu_msgs::{ActuatorCommand, FlightPhase, Time, WireCheck};
 pub use zulu_runtime::stats::RejectCounts;
 
 /// Largest gimbal deflection a command may ask for (rad): far beyond the +/-5 deg travel
@@ -67,7 +72,11 @@ pub fn check_command(
         .chain(&cmd.gimbal_yaw_cmd_rad)
         .all(|g| g.abs() <= MAX_GIMBAL_CMD_RAD);
     let rcs_ok = cmd.rcs_throttle.iter().all(|u| u.abs() <= 1.0);
-    if !gimbal_ok || !rcs_ok || FlightPhase::from_u8(cmd.phase).is_none() {
+    if !gimbal_ok
+        || !rcs_ok
+        || FlightPhase::from_u8(cmd.phase).is_none()
+        || cmd.wire_check().is_err()
+    {
         return Err(Rejection::OutOfRange);
     }
     Ok(())
@@ -113,6 +122,12 @@ mod tests {
         );
         let mut c = good(5);
         c.gimbal_yaw_cmd_rad[2] = 1.0;
+        assert_eq!(
+            check_command(&c, 5, t(5), Some(4)),
+            Err(Rejection::OutOfRange)
+        );
+        let mut c = good(5);
+        c.cutoff = zulu_msgs::Flag::from_byte(3);
         assert_eq!(
             check_command(&c, 5, t(5), Some(4)),
             Err(Rejection::OutOfRange)
