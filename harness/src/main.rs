@@ -76,6 +76,11 @@ fn main() -> ExitCode {
                     if let Some(l) = zulu_harness::launcher::losses_text(s) {
                         eprintln!("zulu: {l}");
                     }
+                    if let Some(n) = s["bus_rejected_total"].as_u64().filter(|n| *n > 0) {
+                        eprintln!(
+                            "zulu: the bus refused {n} malformed sample(s) or receive(s), counted by topic and cause: summary.json bus_rejected"
+                        );
+                    }
                     eprintln!(
                         "zulu: wall time {:.3} s ({}x real time); outputs in {}",
                         r.wall_time_s,

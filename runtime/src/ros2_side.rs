@@ -9,12 +9,14 @@
 //! the handle, one DDS participant); on an iceoryx2 bus it opens the node itself. The API and
 //! its use are in `docs/ros2.md` ("The ROS 2 side of a process").
 
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use zulu_bus::ros2::standard::{Clock, DiagnosticArray, Imu, Vector3Stamped};
 use zulu_bus::ros2::{mirror, Ros2Config, Ros2Node, Ros2Publisher, Ros2Subscriber, RosType};
-use zulu_bus::{BusError, Topic};
+use zulu_bus::{BusError, BusRejects, Received, Topic};
 use zulu_msgs::{FswTelemetry, Health, PlantTruth};
 
 use super::monitor_tap::{MonitorTap, Outbound};
@@ -194,12 +196,51 @@ pub struct OutletStats {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct InboundStats {
     pub topic: String,
-    /// Samples taken from DDS.
+    /// Valid samples taken from DDS.
     pub received: u64,
     /// Of those, dropped because the loop's inbox was full.
     pub dropped: u64,
     /// DDS receive errors (each ends that round's poll of the subscription).
     pub errors: u64,
+    /// Samples refused by the subscriber (malformed: not a message of the topic's type), by
+    /// cause; `receive_failed` counts the `errors` again.
+    pub rejected: BusRejects,
+}
+
+/// An inbound subscription's refusals, written by the side thread after each poll and read by
+/// the loop (for its stats file) at any time: counters only, so relaxed atomics suffice.
+#[derive(Debug, Default)]
+struct SharedRejects {
+    invalid_flag: AtomicU64,
+    non_zero_padding: AtomicU64,
+    cdr_truncated: AtomicU64,
+    cdr_malformed: AtomicU64,
+    cdr_encapsulation: AtomicU64,
+    receive_failed: AtomicU64,
+}
+
+impl SharedRejects {
+    fn store(&self, r: &BusRejects) {
+        let set = |a: &AtomicU64, v: u64| a.store(v, Ordering::Relaxed);
+        set(&self.invalid_flag, r.invalid_flag);
+        set(&self.non_zero_padding, r.non_zero_padding);
+        set(&self.cdr_truncated, r.cdr_truncated);
+        set(&self.cdr_malformed, r.cdr_malformed);
+        set(&self.cdr_encapsulation, r.cdr_encapsulation);
+        set(&self.receive_failed, r.receive_failed);
+    }
+
+    fn load(&self) -> BusRejects {
+        let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        BusRejects {
+            invalid_flag: get(&self.invalid_flag),
+            non_zero_padding: get(&self.non_zero_padding),
+            cdr_truncated: get(&self.cdr_truncated),
+            cdr_malformed: get(&self.cdr_malformed),
+            cdr_encapsulation: get(&self.cdr_encapsulation),
+            receive_failed: get(&self.receive_failed),
+        }
+    }
 }
 
 /// What the side thread did, when it ends.
@@ -241,9 +282,22 @@ where
 /// fills from DDS. `pop` never blocks and never calls DDS.
 pub struct Inbox<M> {
     rx: rtrb::Consumer<M>,
+    topic: &'static str,
+    rejected: Arc<SharedRejects>,
 }
 
 impl<M> Inbox<M> {
+    /// The subscription's topic (as given to [`Ros2Side::subscribe`]).
+    pub fn topic(&self) -> &'static str {
+        self.topic
+    }
+
+    /// What the side thread has refused on this subscription so far (malformed samples by
+    /// cause, failed receive calls). Lock-free.
+    pub fn rejected(&self) -> BusRejects {
+        self.rejected.load()
+    }
+
     /// The oldest sample not yet taken, or `None` right now.
     pub fn pop(&mut self) -> Option<M> {
         self.rx.pop().ok()
@@ -278,6 +332,9 @@ struct Pump<M: RosType> {
     received: u64,
     dropped: u64,
     errors: u64,
+    rejected: BusRejects,
+    /// The loop's view of `rejected`.
+    shared: Arc<SharedRejects>,
 }
 
 impl<M: RosType> InboundPump for Pump<M> {
@@ -292,22 +349,41 @@ impl<M: RosType> InboundPump for Pump<M> {
             ));
         }
         let mut n = 0;
+        let before = self.rejected.total();
         loop {
             match self.subscriber.take() {
-                Ok(Some(m)) => {
+                Ok(Some(Received::Message(m))) => {
                     n += 1;
                     self.received += 1;
                     if self.tx.push(m).is_err() {
                         self.dropped += 1;
                     }
                 }
-                Ok(None) => return n,
+                // Malformed: never reaches the loop; counted, and the next sample is taken.
+                Ok(Some(Received::Rejected(why))) => {
+                    n += 1;
+                    self.rejected.count(why);
+                    if self.rejected.rejected() == 1 {
+                        say(&format!(
+                            "{}: warning: {}: refused a sample ({}) (counted; said once)",
+                            self.who,
+                            zulu_bus::ros2::topic_path(self.subscriber.topic()),
+                            why.name()
+                        ));
+                    }
+                }
+                Ok(None) => break,
                 Err(_) => {
                     self.errors += 1;
-                    return n;
+                    self.rejected.count_receive_failure();
+                    break;
                 }
             }
         }
+        if self.rejected.total() != before {
+            self.shared.store(&self.rejected);
+        }
+        n
     }
 
     fn publishers(&self) -> usize {
@@ -320,6 +396,7 @@ impl<M: RosType> InboundPump for Pump<M> {
             received: self.received,
             dropped: self.dropped,
             errors: self.errors,
+            rejected: self.rejected,
         }
     }
 }
@@ -429,6 +506,7 @@ impl Ros2Side {
             .ros_subscriber::<M>(topic)
             .map_err(|e| e.to_string())?;
         let (tx, rx) = rtrb::RingBuffer::new(capacity.max(1));
+        let shared = Arc::new(SharedRejects::default());
         parts.inbound.push(Box::new(Pump {
             subscriber,
             tx,
@@ -437,8 +515,14 @@ impl Ros2Side {
             received: 0,
             dropped: 0,
             errors: 0,
+            rejected: BusRejects::default(),
+            shared: Arc::clone(&shared),
         }));
-        Ok(Some(Inbox { rx }))
+        Ok(Some(Inbox {
+            rx,
+            topic,
+            rejected: shared,
+        }))
     }
 
     /// Starts the thread (non-real-time: spawned before the loop raises its own priority,
@@ -503,8 +587,12 @@ impl Ros2Side {
                 );
                 for i in &stats.inbound {
                     line += &format!(
-                        "; received {} {} ({} dropped, {} errors)",
-                        i.topic, i.received, i.dropped, i.errors
+                        "; received {} {} ({} dropped, {} errors, {} refused)",
+                        i.topic,
+                        i.received,
+                        i.dropped,
+                        i.errors,
+                        i.rejected.rejected()
                     );
                 }
                 say(&line);

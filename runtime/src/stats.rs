@@ -2,12 +2,14 @@
 //! directory and read back, typed, by the launcher. One definition each, on both sides: a
 //! renamed field or a lost file is a loud failure of the run, never a silent zero.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::RtStatus;
+use zulu_bus::BusRejects;
 
 /// The FSW's stats file in the run directory.
 pub const FSW_STATS_FILE: &str = "fsw_stats.json";
@@ -47,6 +49,13 @@ pub struct FswStats {
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
     pub max_cycle_time_ns: u64,
+    /// Samples the bus refused before the loop saw them, per topic (`sensor_frame`,
+    /// `plant/health`, and `ground_command` when subscribed) and cause: malformed bytes
+    /// (flag, padding, CDR), and failed receive calls. Never fatal; the frames' values are
+    /// checked and counted apart (`FswTelemetry::rejected_*`). docs/bus_messages.md.
+    pub bus_rejected: BTreeMap<String, BusRejects>,
+    /// Sum of `bus_rejected`, every topic and cause.
+    pub bus_rejected_total: u64,
     /// The stamp of the last frame the FSW stepped (s): how far the plant got, even when
     /// the plant's own records end earlier (a killed plant).
     pub last_frame_t_s: f64,
@@ -60,8 +69,15 @@ pub struct FswStats {
 pub struct PlantStats {
     pub frames: u64,
     pub commands_accepted: u64,
+    /// Commands refused by their values (`command_check`), by cause.
     pub rejected: RejectCounts,
     pub rejected_total: u64,
+    /// Samples the bus refused before the loop saw them, per topic (`actuator_command`,
+    /// `fsw/health`) and cause: malformed bytes (flag, padding, CDR), and failed receive
+    /// calls. Never fatal. docs/bus_messages.md.
+    pub bus_rejected: BTreeMap<String, BusRejects>,
+    /// Sum of `bus_rejected`, every topic and cause.
+    pub bus_rejected_total: u64,
     /// Frames integrated with the held last command (FSW silent or late).
     pub held_frames: u64,
     /// Real time: commands that were not back before the next frame.

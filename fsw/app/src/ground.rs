@@ -10,6 +10,7 @@
 
 use std::path::Path;
 
+use zulu_bus::{BusRejects, Topic};
 use zulu_fsw::ground_command::{GroundAction, GroundRejection};
 use zulu_msgs::{
     ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandCode, GroundCommandVerdict,
@@ -62,11 +63,18 @@ fn ground_record_path(out: &Path) -> std::path::PathBuf {
 /// Where the loop finds its ground commands: never blocks, never calls DDS.
 pub trait GroundInbox {
     fn next_command(&mut self) -> Option<GroundCommand>;
+    /// Samples refused before they reached the inbox (malformed), by cause; lock-free.
+    fn rejected(&self) -> BusRejects {
+        BusRejects::default()
+    }
 }
 
 impl GroundInbox for Inbox<GroundCommand> {
     fn next_command(&mut self) -> Option<GroundCommand> {
         self.pop()
+    }
+    fn rejected(&self) -> BusRejects {
+        Inbox::rejected(self)
     }
 }
 
@@ -169,6 +177,7 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
                         command_seq: cmd.seq,
                         command_code: cmd.code,
                         code: verdict_code(&verdict) as u8,
+                        _pad0: zulu_msgs::Padding::ZERO,
                     },
                 });
             }
@@ -200,6 +209,11 @@ impl<F: FlightComputer, I: GroundInbox> FlightComputer for WithGroundCommands<F,
     }
     fn ground_records_dropped(&self) -> u64 {
         self.records_dropped() + self.inner.ground_records_dropped()
+    }
+    fn inbound_rejected(&self) -> Option<(&'static str, BusRejects)> {
+        self.inbox
+            .as_ref()
+            .map(|i| (Topic::GroundCommand.name(), i.rejected()))
     }
 }
 
@@ -333,6 +347,7 @@ mod tests {
                 stamp: zulu_msgs::Time { sec: 0, nanosec: 7 },
                 code,
                 heading_change_rad: change,
+                ..Default::default()
             })
             .collect();
         fc.inbox

@@ -49,4 +49,9 @@ pub trait FlightComputer {
     fn ground_records_dropped(&self) -> u64 {
         0
     }
+    /// What the subscriptions feeding it outside the loop (the ground commands' inbox) have
+    /// refused so far, by topic, for `fsw_stats.json`'s `bus_rejected`.
+    fn inbound_rejected(&self) -> Option<(&'static str, zulu_bus::BusRejects)> {
+        None
+    }
 }

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, BusRejects, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
@@ -11,9 +11,10 @@ use zulu_runtime::record_types::{record_path, stem, FswTiming};
 pub use zulu_runtime::stats::FswStats;
 use zulu_runtime::stats::{write_stats, FSW_STATS_FILE};
 use zulu_runtime::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
-    PeerEvent, PeerStats, PeerWatch, PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
+    by_topic, current_nice, handshake, make_realtime, monotonic_ns, next_message,
+    pin_current_thread, poll_lockstep, poll_rt, sleep_until_ns, stop_requested, EventLog,
+    HealthReporter, InboundRejects, LoopConfig, MonitorTap, PeerEvent, PeerStats, PeerWatch,
+    PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
 };
 
 use crate::{FlightComputer, Reoffers};
@@ -146,13 +147,18 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     // Lockstep: copies of a frame answered late, offered again by the plant's watchdog.
     let mut reoffers = Reoffers::default();
 
-    let plant_finished = |h: &mut N::Sub<Health>| -> bool {
-        let mut done = false;
-        while let Ok(Some(m)) = h.try_recv() {
-            done |= m.state == NodeState::Finished as u8;
-        }
-        done
-    };
+    // What the bus refuses on each subscription: counted, said once, never fatal.
+    let mut sensor_rejects = InboundRejects::new("fsw", Topic::SensorFrame);
+    let mut health_rejects = InboundRejects::new("fsw", Topic::PlantHealth);
+
+    let plant_finished =
+        |h: &mut N::Sub<Health>, rejects: &mut InboundRejects, log: &mut EventLog| -> bool {
+            let mut done = false;
+            while let Some(m) = next_message(h, rejects, Some(log)) {
+                done |= m.state == NodeState::Finished as u8;
+            }
+            done
+        };
 
     let end_reason = loop {
         if stop_requested() {
@@ -163,10 +169,9 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         let wake = match lc.mode {
             Mode::Lockstep => {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                let mut bus_err = None;
                 let w = poll_lockstep(lc, deadline, PACED_FRAME_SPIN_NS, || {
-                    match sensors.try_recv() {
-                        Ok(Some(f)) => match reoffers.answer_again(&f) {
+                    match next_message(&mut sensors, &mut sensor_rejects, Some(&mut log)) {
+                        Some(f) => match reoffers.answer_again(&f) {
                             Some(cmd) => {
                                 stats.frames_reoffered += 1;
                                 if stats.frames_reoffered == 1 {
@@ -192,21 +197,14 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                             }
                             None => Some(Wake::Frame(f)),
                         },
-                        Ok(None) => {
+                        None => {
                             empty_polls += 1;
                             (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
-                                && plant_finished(&mut plant_health))
+                                && plant_finished(&mut plant_health, &mut health_rejects, &mut log))
                             .then_some(Wake::PlantFinished)
-                        }
-                        Err(e) => {
-                            bus_err = Some(e.to_string());
-                            Some(Wake::PlantFinished)
                         }
                     }
                 });
-                if let Some(e) = bus_err {
-                    return Err(format!("fsw: {e}"));
-                }
                 // Lockstep keeps no timing record: no clock reads it would not use.
                 woke_ns = 0;
                 w
@@ -221,26 +219,27 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
                     // Frame k or newer, the newest; older ones are skipped and counted: a
                     // frame before k was due back at the plant before this release, so
-                    // answering it would only be a late command.
+                    // answering it would only be a late command. Refused samples are no
+                    // frames: counted apart, never skipped frames.
                     let mut latest = None;
-                    loop {
-                        match sensors.try_recv() {
-                            Ok(Some(f)) if f.seq < k => stats.frames_skipped += 1,
-                            Ok(Some(f)) => {
-                                if latest.is_some() {
-                                    stats.frames_skipped += 1;
-                                }
-                                latest = Some(f);
+                    while let Some(f) =
+                        next_message(&mut sensors, &mut sensor_rejects, Some(&mut log))
+                    {
+                        if f.seq < k {
+                            stats.frames_skipped += 1;
+                        } else {
+                            if latest.is_some() {
+                                stats.frames_skipped += 1;
                             }
-                            Ok(None) => return latest.map(Ok),
-                            Err(e) => return Some(Err(e.to_string())),
+                            latest = Some(f);
                         }
                     }
+                    latest
                 });
                 match got {
-                    Some(Ok(f)) => Some(Wake::Frame(f)),
-                    Some(Err(e)) => return Err(format!("fsw: {e}")),
-                    None => plant_finished(&mut plant_health).then_some(Wake::PlantFinished),
+                    Some(f) => Some(Wake::Frame(f)),
+                    None => plant_finished(&mut plant_health, &mut health_rejects, &mut log)
+                        .then_some(Wake::PlantFinished),
                 }
             }
         };
@@ -337,7 +336,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         let peer = PeerStats {
             peer_last_seq: last_seq,
             frames_received: stats.frames_stepped,
-            frames_rejected: rejected_total(&fc.telemetry()),
+            frames_rejected: rejected_total(&fc.telemetry()) + sensor_rejects.counts().rejected(),
             peer_timeouts: watch.timeouts,
             peer_recoveries: watch.recoveries,
         };
@@ -400,6 +399,13 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     stats.ground_records_dropped = fc.ground_records_dropped();
     stats.publish_failures = published.failures;
     stats.monitor_dropped = tap.as_ref().map_or(0, |t| t.dropped());
+    stats.bus_rejected = by_topic(
+        [&sensor_rejects, &health_rejects]
+            .map(|r| (r.topic(), r.counts()))
+            .into_iter()
+            .chain(fc.inbound_rejected()),
+    );
+    stats.bus_rejected_total = stats.bus_rejected.values().map(BusRejects::total).sum();
     log.finish();
     rec.finish().map_err(|e| {
         format!(

@@ -381,6 +381,13 @@ pub fn summary_json(
 ) -> serde_json::Value {
     let ins = facts.insertion.as_ref();
     let m = &facts.mismatches;
+    // Samples the bus refused before either loop used them (malformed bytes, by topic and
+    // cause, from the processes' stats); null when a process left no stats to count from.
+    let bus_total = |who: &str| extra[who]["bus_rejected_total"].as_u64();
+    let bus_rejected_total = match (bus_total("fsw"), bus_total("plant")) {
+        (Some(f), Some(p)) => json!(f + p),
+        _ => serde_json::Value::Null,
+    };
     json!({
         "completed": completed,
         "insertion_time_s": ins.map(|i| i.time_s),
@@ -396,6 +403,11 @@ pub fn summary_json(
         "max_qalpha_psf_deg": facts.max_qalpha_psf_deg,
         "rejected_frames": extra["plant_rejected_commands"].as_u64().unwrap_or(0) + facts.fsw_rejected_frames,
         "fsw_rejected_frames": facts.fsw_rejected_frames,
+        "bus_rejected_total": bus_rejected_total,
+        "bus_rejected": {
+            "fsw": extra["fsw"]["bus_rejected"],
+            "plant": extra["plant"]["bus_rejected"],
+        },
         "fsw_safe_mode_cycles": facts.safe_mode_cycles,
         "fsw_ground_safe_mode_cycles": facts.ground_safe_mode_cycles,
         "flight_csv_rows": facts.rows,

@@ -27,7 +27,7 @@ use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, SensorFrame, Time};
 
 mod support;
-use support::{arg, poll, stats};
+use support::{arg, poll, stats, valid};
 
 /// Pins the calling thread; says so when the machine does not have that core.
 fn pin(core: usize, who: &str) {
@@ -66,7 +66,9 @@ where
             (frames_in.publisher_count() > 0 && cmds_out.subscriber_count() > 0).then_some(())
         });
         for _ in 0..total {
-            let frame = poll("sensor frame", || frames_in.try_recv().expect("receive"));
+            let frame = poll("sensor frame", || {
+                frames_in.try_recv().expect("receive").map(valid)
+            });
             cmds_out.publish(&ActuatorCommand {
                 seq: frame.seq,
                 stamp: frame.stamp,
@@ -98,7 +100,9 @@ where
             };
             let t0 = Instant::now(); // CLOCK_MONOTONIC, as the plant's timing record
             frames_out.publish(&frame)?;
-            let cmd = poll("actuator command", || cmds_in.try_recv().expect("receive"));
+            let cmd = poll("actuator command", || {
+                cmds_in.try_recv().expect("receive").map(valid)
+            });
             let rtt = t0.elapsed();
             assert_eq!(cmd.seq, k, "round_trip: the answer is for another frame");
             if k as usize >= warmup {

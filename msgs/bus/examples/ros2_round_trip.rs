@@ -18,7 +18,7 @@ use zulu_msgs::{ActuatorCommand, SensorFrame, Time};
 
 #[path = "../benches/support/mod.rs"]
 mod support;
-use support::{arg, poll, stats};
+use support::{arg, poll, stats, valid};
 
 fn main() -> Result<(), zulu_bus::BusError> {
     let domain = arg("--domain", 99) as u16;
@@ -50,14 +50,18 @@ fn main() -> Result<(), zulu_bus::BusError> {
         let t0 = Instant::now();
         frames_out.publish(&frame)?;
         publish_matched.push(t0.elapsed());
-        let got = poll("frame", || frames_in.try_recv().expect("receive"));
+        let got = poll("frame", || {
+            frames_in.try_recv().expect("receive").map(valid)
+        });
         let cmd = ActuatorCommand {
             seq: got.seq,
             stamp: got.stamp,
             ..ActuatorCommand::default()
         };
         cmds_out.publish(&cmd)?;
-        let answer = poll("command", || cmds_in.try_recv().expect("receive"));
+        let answer = poll("command", || {
+            cmds_in.try_recv().expect("receive").map(valid)
+        });
         assert_eq!(answer.seq, k);
         round_trips.push(t0.elapsed());
     }

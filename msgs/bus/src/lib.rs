@@ -8,6 +8,7 @@
 //! [`Topic`]. Both sides of a transport are non-blocking: the real-time loop never waits on the
 //! bus; waiting strategies (busy-poll, event wait) belong to the caller.
 
+mod inbound;
 pub mod iox2;
 mod message;
 #[cfg(feature = "ros2")]
@@ -15,6 +16,7 @@ pub mod ros2;
 pub mod run_lock;
 mod topic;
 
+pub use inbound::{accept, BusRejects, Received, RejectCause};
 pub use message::BusMessage;
 pub use topic::Topic;
 
@@ -51,8 +53,14 @@ pub trait Publisher<M: BusMessage> {
 
 /// Receives one message type on one topic.
 pub trait Subscriber<M: BusMessage> {
-    /// The oldest message not yet taken, or `None` right now. Never blocks.
-    fn try_recv(&mut self) -> Result<Option<M>, BusError>;
+    /// The oldest sample not yet taken, or `None` right now. Never blocks.
+    ///
+    /// A sample whose bytes are not a message of type `M` (a flag byte other than 0/1, a
+    /// non-zero padding byte, CDR that does not decode) is consumed and handed over as
+    /// [`Received::Rejected`] with its cause: the caller counts it ([`BusRejects`]) and goes
+    /// on. `Err` is only a failure of the transport itself, not tied to a sample (the next
+    /// call may succeed): also to be counted, never a reason to stop.
+    fn try_recv(&mut self) -> Result<Option<Received<M>>, BusError>;
     /// Publishers currently connected.
     fn publisher_count(&self) -> usize;
 }

@@ -2,8 +2,16 @@
 //! removes a run's files.
 
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
-use zulu_bus::{BusMessage, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusMessage, BusNode, Publisher, Received, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame};
+
+/// The message of a sample; this test's publishers send only valid messages.
+fn valid<M: std::fmt::Debug>(r: Received<M>) -> M {
+    match r {
+        Received::Message(m) => m,
+        Received::Rejected(why) => panic!("a valid message was refused: {why:?}"),
+    }
+}
 
 /// A message whose every field holds a different value (integers count up, floats carry
 /// fractions, bools are true), so a dropped, swapped or truncated field shows.
@@ -47,7 +55,7 @@ fn roundtrip<M: BusMessage + PartialEq>(a: &mut Iox2Node, b: &mut Iox2Node, topi
     for m in &sent {
         publ.publish(m).expect("publish");
     }
-    let got: Vec<M> = std::iter::from_fn(|| sub.try_recv().expect("receive")).collect();
+    let got: Vec<M> = std::iter::from_fn(|| sub.try_recv().expect("receive").map(valid)).collect();
     assert_eq!(got, sent, "{} changed on the way", M::TYPE_NAME);
     assert_ne!(
         got[0],
@@ -90,7 +98,7 @@ fn lockstep_depth_never_drops_and_overflow_drops_oldest() {
             })
             .unwrap();
         }
-        let seqs: Vec<u64> = std::iter::from_fn(|| sub.try_recv().unwrap())
+        let seqs: Vec<u64> = std::iter::from_fn(|| sub.try_recv().unwrap().map(valid))
             .map(|m| m.seq)
             .collect();
         // The buffer keeps the newest SUBSCRIBER_BUFFER samples, in order.
@@ -122,7 +130,7 @@ fn runs_with_different_prefixes_never_cross_deliver() {
             ..Default::default()
         })
         .unwrap();
-        assert_eq!(sub2.try_recv().unwrap().map(|m| m.seq), Some(2));
+        assert_eq!(sub2.try_recv().unwrap().map(|m| valid(m).seq), Some(2));
         assert_eq!(sub2.try_recv().unwrap(), None);
     }
     p1.remove_files();

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, BusRejects, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeId, NodeState, PlantTruth, SensorFrame};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
@@ -10,9 +10,10 @@ use zulu_runtime::record_types::{record_path, stem, PlantTiming};
 pub use zulu_runtime::stats::PlantStats;
 use zulu_runtime::stats::{write_stats, PLANT_STATS_FILE};
 use zulu_runtime::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
-    MonitorTap, PeerEvent, PeerStats, PeerWatch, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
+    by_topic, current_nice, handshake, make_realtime, monotonic_ns, next_message,
+    pin_current_thread, poll_lockstep, poll_rt, sleep_until_ns, stop_requested, EventLog,
+    HealthReporter, InboundRejects, LockstepPace, LoopConfig, MonitorTap, PeerEvent, PeerStats,
+    PeerWatch, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
 };
 
 use crate::command_check::{check_command, Rejection};
@@ -119,6 +120,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let mut last_taken: Option<ActuatorCommand> = None;
     let mut next_progress_s = 0.0;
     let mut pace = LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max);
+    // What the bus refuses on each subscription: counted, said once, never fatal.
+    let mut command_rejects = InboundRejects::new("plant", Topic::ActuatorCommand);
+    let mut health_rejects = InboundRejects::new("plant", Topic::FswHealth);
     let mut k: u64 = 0;
     let end_reason = loop {
         let release_ns = lc.frame_release_ns(k);
@@ -145,7 +149,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         }
         // Drain the FSW's heartbeats (they carry nothing the plant acts on in flight) while
         // the FSW computes its answer, not between the answer and the next frame.
-        while let Ok(Some(_)) = ep.fsw_health.try_recv() {}
+        while next_message(&mut ep.fsw_health, &mut health_rejects, Some(&mut log)).is_some() {}
         if frame.stamp.as_secs_f64() >= next_progress_s {
             let phase = FlightPhase::from_u8(last_cmd.phase)
                 .map(|p| p.name())
@@ -160,17 +164,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         }
 
         // Wait for the answer to frame k.
-        let bus_err = std::cell::RefCell::new(None::<String>);
-        let mut take = |stats: &mut PlantStats| -> Option<ActuatorCommand> {
+        let mut take = |stats: &mut PlantStats, log: &mut EventLog| -> Option<ActuatorCommand> {
             loop {
-                let cmd = match ep.commands.try_recv() {
-                    Ok(Some(c)) => c,
-                    Ok(None) => return None,
-                    Err(e) => {
-                        *bus_err.borrow_mut() = Some(e.to_string());
-                        return None;
-                    }
-                };
+                let cmd = next_message(&mut ep.commands, &mut command_rejects, Some(log))?;
                 // Lockstep: the FSW's answer to a frame the watchdog offered again (in real
                 // time the FSW never answers twice: a repeat there is a rejected duplicate).
                 if lc.mode == Mode::Lockstep && last_taken == Some(cmd) {
@@ -193,12 +189,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) =
-                    poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || take(&mut stats))
-                {
+                if let Some(c) = poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || {
+                    take(&mut stats, &mut log)
+                }) {
                     break Some(c);
                 }
-                if stop_requested() || bus_err.borrow().is_some() {
+                if stop_requested() {
                     break None;
                 }
                 if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
@@ -220,7 +216,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 // (spin, then naps), up to the time the command is due.
                 let spin_until = published_ns + lc.poll_spin_ns;
                 let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
-                    take(&mut stats)
+                    take(&mut stats, &mut log)
                 });
                 if got.is_none() {
                     if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
@@ -233,9 +229,6 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 got
             }
         };
-        if let Some(e) = bus_err.take() {
-            return Err(format!("plant: {e}"));
-        }
         let received_ns = monotonic_ns();
         if answer.is_some() && watch.heard(received_ns) == Some(PeerEvent::Recovered) {
             log.say(format!(
@@ -290,7 +283,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let peer = PeerStats {
             peer_last_seq: last_accepted.unwrap_or(0),
             frames_received: stats.commands_accepted,
-            frames_rejected: stats.rejected.total(),
+            frames_rejected: stats.rejected.total() + command_rejects.counts().rejected(),
             peer_timeouts: watch.timeouts,
             peer_recoveries: watch.recoveries,
         };
@@ -325,7 +318,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         }
         stats.frames += 1;
         k += 1;
-        if cmd.cutoff && stats.insertion_time_s.is_none() {
+        if cmd.cutoff.is_set() && stats.insertion_time_s.is_none() {
             stats.insertion_time_s = Some(frame.stamp.as_secs_f64());
         }
         let t = model.time_s();
@@ -356,7 +349,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     let peer = PeerStats {
         peer_last_seq: last_accepted.unwrap_or(0),
         frames_received: stats.commands_accepted,
-        frames_rejected: stats.rejected_total,
+        frames_rejected: stats.rejected_total + command_rejects.counts().rejected(),
         peer_timeouts: watch.timeouts,
         peer_recoveries: watch.recoveries,
     };
@@ -370,11 +363,14 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     }
     stats.health_records_dropped = health_rec.dropped();
     let deadline = monotonic_ns() + 1_000_000_000;
-    let _ = handshake(deadline, || match ep.fsw_health.try_recv() {
-        Ok(Some(h)) if h.state == NodeState::Finished as u8 => Some(()),
-        Ok(_) => None,
-        Err(_) => Some(()),
+    let _ = handshake(deadline, || {
+        next_message(&mut ep.fsw_health, &mut health_rejects, Some(&mut log))
+            .filter(|h| h.state == NodeState::Finished as u8)
+            .map(|_| ())
     });
+    stats.bus_rejected =
+        by_topic([&command_rejects, &health_rejects].map(|r| (r.topic(), r.counts())));
+    stats.bus_rejected_total = stats.bus_rejected.values().map(BusRejects::total).sum();
 
     log.finish();
     truth_rec.finish().map_err(|e| {

@@ -59,3 +59,12 @@ pub fn poll<T>(what: &str, mut f: impl FnMut() -> Option<T>) -> T {
         std::hint::spin_loop();
     }
 }
+
+/// The message of a sample; a refused one fails the bench loudly (its peer sends only
+/// valid messages).
+pub fn valid<M>(r: zulu_bus::Received<M>) -> M {
+    match r {
+        zulu_bus::Received::Message(m) => m,
+        zulu_bus::Received::Rejected(why) => panic!("a valid message was refused: {why:?}"),
+    }
+}

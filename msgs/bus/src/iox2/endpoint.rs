@@ -8,7 +8,7 @@ use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubPor
 /// The iceoryx2 publish-subscribe service of one message type.
 pub(super) type PubSubFactory<M> = PubSubPortFactory<ipc::Service, M, ()>;
 
-use crate::{BusError, BusMessage, Publisher, Subscriber, Topic};
+use crate::{accept, BusError, BusMessage, Publisher, Received, Subscriber, Topic};
 
 /// Sends `M` on one topic; the message is copied once into shared memory.
 pub struct Iox2Publisher<M: BusMessage> {
@@ -54,6 +54,11 @@ impl<M: BusMessage> Publisher<M> for Iox2Publisher<M> {
 }
 
 /// Receives `M` on one topic, oldest first.
+///
+/// A sample is another process's bytes in shared memory. `M` is valid for every bit pattern
+/// (`FromBytes`), so copying it out is defined whatever those bytes are; the copy then goes
+/// through the message's [`zulu_msgs::WireCheck`] ([`accept`]), and a flag byte other than
+/// 0/1 or a non-zero padding byte is handed over as a rejection, not as a message.
 pub struct Iox2Subscriber<M: BusMessage> {
     service: PubSubFactory<M>,
     port: IoxSubscriber<ipc::Service, M, ()>,
@@ -80,9 +85,11 @@ impl<M: BusMessage> Iox2Subscriber<M> {
 }
 
 impl<M: BusMessage> Subscriber<M> for Iox2Subscriber<M> {
-    fn try_recv(&mut self) -> Result<Option<M>, BusError> {
+    fn try_recv(&mut self) -> Result<Option<Received<M>>, BusError> {
         match self.port.receive() {
-            Ok(Some(sample)) => Ok(Some(*sample.payload())),
+            // One copy out of shared memory (the publisher cannot change it under the check),
+            // released with the sample at the end of this arm.
+            Ok(Some(sample)) => Ok(Some(accept(*sample.payload()))),
             Ok(None) => Ok(None),
             Err(e) => Err(BusError::Receive {
                 topic: self.topic.name(),

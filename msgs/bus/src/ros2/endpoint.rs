@@ -5,12 +5,14 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use ros2_client::dds::{Node, Publisher as RosPublisher, Subscription};
-use ros2_client::WriteError;
+use ros2_client::{ReadError, WriteError};
 
+use super::decode::Decoded;
 use super::matching::{Matches, NodeRef};
-use crate::{BusError, BusMessage, Publisher, Subscriber};
+use crate::{BusError, BusMessage, Publisher, Received, RejectCause, Subscriber};
 use ros2_client::gid::Gid;
 use serde::{de::DeserializeOwned, Serialize};
+use zulu_msgs::WireCheck;
 
 /// Locks a mutex of the ROS 2 transport (the shared ros2-client node, the match tables); a
 /// panic elsewhere cannot leave it unusable here (they only hold discovery bookkeeping).
@@ -116,22 +118,30 @@ const PENDING_CAPACITY: usize = 64;
 /// reach the FSW or the plant. This is by node name, not authentication: a node that claims
 /// the name `/zulu/plant` is believed (DDS Security / SROS2 is the tool against that).
 /// Subscribers from [`super::Ros2Node::ros_subscriber`] take samples from anyone.
-pub struct Ros2Subscriber<M: DeserializeOwned + 'static> {
+///
+/// Decoding never fails the reader (the subscription is typed [`Decoded<M>`]): a sample
+/// whose CDR is not an `M`, or whose flags are not 0/1, is handed over as
+/// [`Received::Rejected`] after the owner check, like any sample of its writer. Only a
+/// sample RustDDS refuses before decoding (an encapsulation other than CDR) comes without a
+/// writer; it is handed over as [`RejectCause::CdrEncapsulation`] without an owner check.
+pub struct Ros2Subscriber<M: DeserializeOwned + WireCheck + 'static> {
     topic: &'static str,
-    inner: Subscription<M>,
+    inner: Subscription<Decoded<M>>,
     /// Keeps the node (its graph entry) alive while the endpoint is.
     _node: Arc<Mutex<Node>>,
     matches: Arc<Matches>,
     source: Option<NodeRef>,
     /// Samples in arrival order not yet delivered (their writer may not be identified yet).
-    pending: VecDeque<(Gid, M, Instant)>,
+    pending: VecDeque<(Gid, Decoded<M>, Instant)>,
+    /// Samples RustDDS refused before decoding, not handed over yet (they have no writer).
+    unattributed: u64,
     foreign: u64,
 }
 
-impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
+impl<M: DeserializeOwned + WireCheck + 'static> Ros2Subscriber<M> {
     pub(crate) fn new(
         topic: &'static str,
-        inner: Subscription<M>,
+        inner: Subscription<Decoded<M>>,
         node: Arc<Mutex<Node>>,
         matches: Arc<Matches>,
         source: Option<NodeRef>,
@@ -143,37 +153,52 @@ impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
             matches,
             source,
             pending: VecDeque::with_capacity(PENDING_CAPACITY),
+            unattributed: 0,
             foreign: 0,
         }
     }
 
-    /// The oldest sample not yet taken (from the topic's owner, for a bus subscriber), or
-    /// `None` right now.
-    pub fn take(&mut self) -> Result<Option<M>, BusError> {
+    /// A read error of the subscription: RustDDS's refusal of one sample before decoding
+    /// (`Deserialization`: `Decoded` itself never fails, so it is the encapsulation) is that
+    /// sample's rejection; anything else is a failure of the transport.
+    fn read_error(&self, e: ReadError) -> Result<RejectCause, BusError> {
+        match e {
+            ReadError::Deserialization { .. } => Ok(RejectCause::CdrEncapsulation),
+            other => Err(BusError::Receive {
+                topic: self.topic,
+                reason: other.to_string(),
+            }),
+        }
+    }
+
+    /// The oldest sample not yet taken (from the topic's owner, for a bus subscriber): a
+    /// message, or a refused sample and its cause; `None` right now.
+    pub fn take(&mut self) -> Result<Option<Received<M>>, BusError> {
         let Some(source) = self.source else {
-            return self
-                .inner
-                .take()
-                .map(|sample| sample.map(|(msg, _info)| msg))
-                .map_err(|e| BusError::Receive {
-                    topic: self.topic,
-                    reason: e.to_string(),
-                });
+            return match self.inner.take() {
+                Ok(sample) => Ok(sample.map(|(decoded, _info)| decoded.received())),
+                Err(e) => self
+                    .read_error(e)
+                    .map(|cause| Some(Received::Rejected(cause))),
+            };
         };
         loop {
             match self.inner.take() {
-                Ok(Some((msg, info))) => {
+                Ok(Some((decoded, info))) => {
                     self.pending
-                        .push_back((info.publisher_gid(), msg, Instant::now()))
+                        .push_back((info.publisher_gid(), decoded, Instant::now()))
                 }
                 Ok(None) => break,
+                // RustDDS advanced past the refused sample: the next take goes on.
                 Err(e) => {
-                    return Err(BusError::Receive {
-                        topic: self.topic,
-                        reason: e.to_string(),
-                    })
+                    self.read_error(e)?;
+                    self.unattributed += 1;
                 }
             }
+        }
+        if self.unattributed > 0 {
+            self.unattributed -= 1;
+            return Ok(Some(Received::Rejected(RejectCause::CdrEncapsulation)));
         }
         // The oldest sample from the owner goes out; samples of another node are dropped;
         // samples of a writer nobody has declared yet wait (without holding up the owner's:
@@ -181,7 +206,12 @@ impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
         let mut i = 0;
         while let Some((writer, _, arrived)) = self.pending.get(i) {
             match self.matches.writer_is_from(*writer, source) {
-                Some(true) => return Ok(self.pending.remove(i).map(|(_, msg, _)| msg)),
+                Some(true) => {
+                    return Ok(self
+                        .pending
+                        .remove(i)
+                        .map(|(_, decoded, _)| decoded.received()))
+                }
                 None if arrived.elapsed() < IDENTIFY_TIMEOUT => i += 1,
                 Some(false) | None => {
                     self.pending.remove(i);
@@ -215,7 +245,7 @@ impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
 }
 
 impl<M: BusMessage> Subscriber<M> for Ros2Subscriber<M> {
-    fn try_recv(&mut self) -> Result<Option<M>, BusError> {
+    fn try_recv(&mut self) -> Result<Option<Received<M>>, BusError> {
         self.take()
     }
 

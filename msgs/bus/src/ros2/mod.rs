@@ -63,18 +63,27 @@
 //! on it also waits for the owner to be identified. So a process opened with node name `fsw`
 //! must be the one publishing the FSW's topics (as the `fsw` binary is).
 //!
+//! # Malformed samples
+//! Decoding never fails a subscriber: a sample whose CDR is not the topic's type, or whose
+//! flags are not 0/1, is consumed and handed over as [`crate::Received::Rejected`] with its
+//! cause ([`decode`] runs one sample through the same path), after the owner check; the
+//! caller counts it and goes on.
+//!
 //! # Isolation
 //! Each run (and each test) uses its own DDS domain id; two runs in one domain cross-deliver.
 
 mod config;
+mod decode;
 mod endpoint;
 mod matching;
 pub mod mirror;
 mod node;
 mod qos;
+pub mod raw;
 pub mod standard;
 
 pub use config::{Ros2Config, MAX_DOMAIN_ID, ROS_DOMAIN_ID_ENV};
+pub use decode::{decode, ENCAPSULATION_HEADER_LEN};
 pub use endpoint::{Ros2Publisher, Ros2Subscriber, IDENTIFY_TIMEOUT};
 pub use node::{topic_path, topic_source, Ros2Node, NAMESPACE};
 pub use qos::{bus_qos, HISTORY_DEPTH};

@@ -9,7 +9,9 @@ use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions, QosProfile};
 
 use serde::{de::DeserializeOwned, Serialize};
+use zulu_msgs::WireCheck;
 
+use super::decode::Decoded;
 use super::endpoint::{lock, Ros2Publisher, Ros2Subscriber};
 use super::matching::{self, Matches, NodeRef, ParticipantInfo};
 use super::qos::bus_qos;
@@ -158,7 +160,7 @@ impl Ros2Node {
         ))
     }
 
-    fn create_subscriber<M: DeserializeOwned + 'static>(
+    fn create_subscriber<M: DeserializeOwned + WireCheck + 'static>(
         &mut self,
         topic: &'static str,
         ros_type: &str,
@@ -168,7 +170,7 @@ impl Ros2Node {
         let mut node = lock(&self.node);
         let ros_topic = self.ros_topic(&mut node, "subscriber", topic, ros_type)?;
         let subscription = node
-            .create_subscription::<M>(&ros_topic, None)
+            .create_subscription::<Decoded<M>>(&ros_topic, None)
             .map_err(|e| err(e.to_string()))?;
         drop(node);
         Ok(Ros2Subscriber::new(

@@ -9,13 +9,15 @@
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use zulu_msgs::{
-    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time, WireCheck,
+    WireFault,
 };
 
 use crate::BusMessage;
 
-/// A type with a ROS 2 name that the ROS 2 transport can publish and subscribe.
-pub trait RosType: Serialize + DeserializeOwned + Send + 'static {
+/// A type with a ROS 2 name that the ROS 2 transport can publish and subscribe; its
+/// [`WireCheck`] runs on every sample a subscriber takes.
+pub trait RosType: Serialize + DeserializeOwned + WireCheck + Send + 'static {
     /// `package/msg/Type`, as `ros2 topic list -t` shows it.
     const ROS_TYPE: &'static str;
 }
@@ -27,6 +29,28 @@ macro_rules! ros_type {
         }
     )*};
 }
+
+/// The standard types hold no flag and no padding (CDR only: never in shared memory), so
+/// any value they decode to is one.
+macro_rules! no_wire_fault {
+    ($($t:ty),* $(,)?) => {$(
+        impl WireCheck for $t {
+            fn wire_check(&self) -> Result<(), WireFault> {
+                Ok(())
+            }
+        }
+    )*};
+}
+
+no_wire_fault!(
+    Header,
+    Vector3,
+    Quaternion,
+    Vector3Stamped,
+    Imu,
+    DiagnosticArray,
+    Clock
+);
 
 ros_type!(
     SensorFrame => <SensorFrame as BusMessage>::ROS_TYPE,
