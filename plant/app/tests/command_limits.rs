@@ -3,7 +3,7 @@
 //! Property-style: deterministic pseudo-random commands across and at the boundaries of both
 //! checks, in every stage of the vehicle.
 
-use zulu_msgs::{ActuatorCommand, ENGINE_SLOTS, RCS_JETS};
+use zulu_msgs::{ActuatorCommand, Flag, ENGINE_SLOTS, RCS_JETS};
 use zulu_plant::{Plant, PlantConfig};
 use zulu_plant_app::command_check::{check_command, MAX_GIMBAL_CMD_RAD};
 use zulu_plant_app::{PlantModel, SixDof};
@@ -98,11 +98,11 @@ fn nothing_the_process_takes_is_refused_by_the_step() {
     let mut stages = Vec::new();
     // The events that fly the vehicle through its stages, at these frames.
     let events = |k: u64, c: &mut ActuatorCommand| match k {
-        1 => c.ignite_stage1 = true,
-        300 => c.separate_stage1 = true,
-        301 => c.ignite_stage2 = true,
-        600 => c.separate_stage2 = true,
-        601 => c.ignite_stage3 = true,
+        1 => c.ignite_stage1 = Flag::TRUE,
+        300 => c.separate_stage1 = Flag::TRUE,
+        301 => c.ignite_stage2 = Flag::TRUE,
+        600 => c.separate_stage2 = Flag::TRUE,
+        601 => c.ignite_stage3 = Flag::TRUE,
         _ => {}
     };
     let mut good = ActuatorCommand::default();
@@ -141,8 +141,9 @@ fn nothing_the_process_takes_is_refused_by_the_step() {
                 good.gimbal_yaw_cmd_rad[slot] = e.mount_yaw_rad;
             }
         }
-        (good.ignite_stage1, good.separate_stage1, good.ignite_stage2) = (false, false, false);
-        (good.separate_stage2, good.ignite_stage3) = (false, false);
+        (good.ignite_stage1, good.separate_stage1, good.ignite_stage2) =
+            (Flag::FALSE, Flag::FALSE, Flag::FALSE);
+        (good.separate_stage2, good.ignite_stage3) = (Flag::FALSE, Flag::FALSE);
         events(k, &mut good);
         p.step_frame(&good).unwrap();
     }

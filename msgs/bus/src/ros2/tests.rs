@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use serde::{de::DeserializeOwned, Serialize};
 use zulu_msgs::{
-    ActuatorCommand, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
+    ActuatorCommand, Flag, FswTelemetry, GroundCommand, Health, PlantTruth, SensorFrame, Time,
 };
 
 use super::standard::{
@@ -16,12 +16,12 @@ use super::standard::{
 use super::*;
 use crate::{BusMessage, BusNode, Publisher, Subscriber, Topic};
 
-/// A domain id for test `index` (0..12) of this test process: tests of one process differ by
+/// A domain id for test `index` (0..14) of this test process: tests of one process differ by
 /// index, concurrent test processes (parallel `cargo test` of several crates) by their pid.
-/// Range 10..=201, below the pytest suite's 210..=232.
+/// Range 10..=191, below the pytest suite's 210..=232.
 fn test_domain(index: u16) -> u16 {
-    assert!(index < 12);
-    10 + (std::process::id() % 16) as u16 * 12 + index
+    assert!(index < 14);
+    10 + (std::process::id() % 13) as u16 * 14 + index
 }
 
 /// `T::default()` with every number replaced by a distinct value (counter-based, small enough
@@ -52,6 +52,14 @@ fn distinct<T: Serialize + DeserializeOwned + Default>(salt: u64) -> T {
     let mut k = salt;
     fill(&mut value, &mut k);
     serde_json::from_value(value).unwrap()
+}
+
+/// The message of a sample; the tests' publishers send only valid messages.
+fn valid<M: core::fmt::Debug>(r: crate::Received<M>) -> M {
+    match r {
+        crate::Received::Message(m) => m,
+        crate::Received::Rejected(why) => panic!("a valid message was refused: {why:?}"),
+    }
 }
 
 /// Polls `cond` until it holds, or panics after `timeout` saying what it waited for.
@@ -99,7 +107,7 @@ fn bus_round_trip<M: BusMessage + PartialEq>(domain: u16, topic: Topic) {
         &format!("3 samples on {topic:?}"),
         DISCOVERY_TIMEOUT,
         || {
-            while let Some(m) = rx.try_recv().unwrap() {
+            while let Some(m) = rx.try_recv().unwrap().map(valid) {
                 got.push(m);
             }
             got.len() >= 3
@@ -158,11 +166,11 @@ fn domains_isolate_runs() {
     });
     tx.publish(&distinct::<SensorFrame>(1)).unwrap();
     wait_for("the same-domain sample", DISCOVERY_TIMEOUT, || {
-        rx_same.try_recv().unwrap().is_some()
+        rx_same.try_recv().unwrap().map(valid).is_some()
     });
     assert_eq!(rx_other.publisher_count(), 0);
     assert_eq!(tx.subscriber_count(), 1);
-    assert_eq!(rx_other.try_recv().unwrap(), None);
+    assert_eq!(rx_other.try_recv().unwrap().map(valid), None);
 }
 
 fn mirror_round_trip<M: RosType + Clone + PartialEq + core::fmt::Debug>(
@@ -179,7 +187,7 @@ fn mirror_round_trip<M: RosType + Clone + PartialEq + core::fmt::Debug>(
     tx.send(msg.clone()).unwrap();
     let mut got = None;
     wait_for(&format!("a sample on {topic}"), DISCOVERY_TIMEOUT, || {
-        got = rx.take().unwrap();
+        got = rx.take().unwrap().map(valid);
         got.is_some()
     });
     assert_eq!(
@@ -326,7 +334,7 @@ fn lockstep_ping_pong_never_fills_the_window() {
             .unwrap_or_else(|e| panic!("frame {k}: {e}"));
         let mut got = None;
         wait_for(&format!("frame {k}"), DISCOVERY_TIMEOUT, || {
-            got = frames_in.try_recv().unwrap();
+            got = frames_in.try_recv().unwrap().map(valid);
             got.is_some()
         });
         assert_eq!(got.unwrap().seq, k);
@@ -337,7 +345,7 @@ fn lockstep_ping_pong_never_fills_the_window() {
         .unwrap_or_else(|e| panic!("command {k}: {e}"));
         let mut answer = None;
         wait_for(&format!("command {k}"), DISCOVERY_TIMEOUT, || {
-            answer = cmds_in.try_recv().unwrap();
+            answer = cmds_in.try_recv().unwrap().map(valid);
             answer.is_some()
         });
         assert_eq!(answer.unwrap().seq, k);
@@ -386,7 +394,7 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
         forged.publish(&bogus).unwrap();
     }
     wait_for("5 frames from the plant", DISCOVERY_TIMEOUT, || {
-        while let Some(m) = rx.try_recv().unwrap() {
+        while let Some(m) = rx.try_recv().unwrap().map(valid) {
             got.push(m.seq);
         }
         got.len() >= 5 && rx.foreign() >= 6
@@ -419,7 +427,7 @@ fn ground_commands_come_from_a_foreign_node() {
     }
     let mut got = Vec::new();
     wait_for("3 ground commands", DISCOVERY_TIMEOUT, || {
-        while let Some(m) = rx.try_recv().unwrap() {
+        while let Some(m) = rx.try_recv().unwrap().map(valid) {
             got.push(m);
         }
         got.len() >= 3
@@ -427,4 +435,185 @@ fn ground_commands_come_from_a_foreign_node() {
     assert_eq!(got, sent);
     assert_eq!(rx.foreign(), 0);
     assert_eq!(rx.topic(), "ground_command");
+}
+
+/// The CDR payload (after the 4-byte encapsulation header) of `m`, little-endian.
+fn cdr_payload<M: Serialize>(m: &M) -> Vec<u8> {
+    cdr_encoding::to_vec::<M, byteorder::LittleEndian>(m).unwrap()
+}
+
+/// Takes from `rx` until `want` outcomes arrived (or panics after the discovery timeout).
+fn take_outcomes<M: BusMessage>(
+    rx: &mut Ros2Subscriber<M>,
+    want: usize,
+) -> Vec<crate::Received<M>> {
+    let mut got = Vec::new();
+    wait_for(&format!("{want} samples"), DISCOVERY_TIMEOUT, || {
+        while let Some(r) = rx.try_recv().unwrap() {
+            got.push(r);
+        }
+        got.len() >= want
+    });
+    got
+}
+
+/// Malformed samples on a bus topic never fail the subscriber. From the topic's owner (a
+/// writer of `/zulu/plant`, of another Rust type under the topic's type name), a truncated
+/// payload and a flag byte of 2 are handed over as rejections with their cause, between the
+/// owner's valid frames; from a bare DDS writer, a sample in an encapsulation other than
+/// CDR is refused by RustDDS before decoding and handed over as such (no writer to check);
+/// a truncated sample from another node is foreign, dropped by the owner check before it is
+/// decoded into anything counted against the topic.
+#[test]
+fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() {
+    use crate::{Received, RejectCause};
+    use raw::{RawCdrWriter, RawXmlWriter};
+    let domain = test_domain(12);
+    let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut plant = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+    let mut rx = fsw.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
+    let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+    // A second writer of the owner's node whose bytes are whatever the test says.
+    let mut owner_raw = plant
+        .ros_publisher::<RawFrame>(Topic::SensorFrame.name())
+        .unwrap();
+    let xml = RawXmlWriter::open(
+        domain,
+        Topic::SensorFrame.name(),
+        <SensorFrame as BusMessage>::ROS_TYPE,
+    )
+    .unwrap();
+    let stranger = RawCdrWriter::open(
+        domain,
+        Topic::SensorFrame.name(),
+        <SensorFrame as BusMessage>::ROS_TYPE,
+    )
+    .unwrap();
+    wait_for("every writer to match", DISCOVERY_TIMEOUT, || {
+        rx.publisher_count() == 2
+            && tx.subscriber_count() > 0
+            && owner_raw.matched_subscribers() > 0
+            && xml.matched() > 0
+            && stranger.matched() > 0
+    });
+    let frame = |seq| SensorFrame {
+        seq,
+        stage: 1,
+        engine_on: [Flag::TRUE, Flag::FALSE, Flag::FALSE],
+        ..SensorFrame::default()
+    };
+    let valid = cdr_payload(&frame(1));
+    let mut flag_two = valid.clone();
+    // engine_on[1]: 200 bytes of seq, stamp and f64 fields, then the flags.
+    assert_eq!(flag_two[200..203], [1, 0, 0]);
+    flag_two[201] = 2;
+
+    tx.publish(&frame(0)).unwrap();
+    owner_raw.send(RawFrame(valid[..50].to_vec())).unwrap();
+    owner_raw.send(RawFrame(flag_two)).unwrap();
+    tx.publish(&frame(2)).unwrap();
+    // In order per writer (DDS orders nothing across two writers).
+    let got = take_outcomes(&mut rx, 4);
+    let messages: Vec<_> = got.iter().filter_map(|r| r.message()).collect();
+    assert_eq!(messages, [frame(0), frame(2)], "{got:?}");
+    let refused: Vec<_> = got
+        .iter()
+        .filter_map(|r| match r {
+            Received::Rejected(why) => Some(*why),
+            Received::Message(_) => None,
+        })
+        .collect();
+    assert_eq!(
+        refused,
+        [RejectCause::CdrTruncated, RejectCause::InvalidFlag],
+        "{got:?}"
+    );
+    xml.write(&valid).unwrap();
+    assert!(xml.acknowledged(DISCOVERY_TIMEOUT), "the reader has it");
+    assert_eq!(
+        take_outcomes(&mut rx, 1),
+        [Received::Rejected(RejectCause::CdrEncapsulation)]
+    );
+    // A stranger's truncated sample: held for the writer's identity, then foreign.
+    stranger.write(&valid[..7]).unwrap();
+    wait_for(
+        "the stranger's sample to be foreign",
+        DISCOVERY_TIMEOUT,
+        || {
+            assert_eq!(
+                rx.try_recv().unwrap(),
+                None,
+                "nothing of the stranger's is handed over"
+            );
+            rx.foreign() == 1
+        },
+    );
+    tx.publish(&frame(3)).unwrap();
+    assert_eq!(take_outcomes(&mut rx, 1), [Received::Message(frame(3))]);
+}
+
+/// The ground-command subscriber takes any node's samples (the ground station is foreign by
+/// design): a truncated one is refused as such at once, and the next valid command arrives.
+#[test]
+fn a_truncated_ground_command_is_refused_and_the_next_one_arrives() {
+    use crate::{Received, RejectCause};
+    let domain = test_domain(13);
+    let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut rx = fsw
+        .subscriber::<GroundCommand>(Topic::GroundCommand)
+        .unwrap();
+    let garbage = raw::RawCdrWriter::open(
+        domain,
+        Topic::GroundCommand.name(),
+        <GroundCommand as BusMessage>::ROS_TYPE,
+    )
+    .unwrap();
+    let mut ground = Ros2Node::open(Ros2Config::new("ground").with_domain_id(domain)).unwrap();
+    let mut tx = ground
+        .publisher::<GroundCommand>(Topic::GroundCommand)
+        .unwrap();
+    wait_for("both writers to match", DISCOVERY_TIMEOUT, || {
+        garbage.matched() > 0 && tx.subscriber_count() > 0
+    });
+    let cmd = distinct::<GroundCommand>(5);
+    garbage.write(&cdr_payload(&cmd)[..20]).unwrap();
+    assert!(garbage.acknowledged(DISCOVERY_TIMEOUT));
+    assert_eq!(
+        take_outcomes(&mut rx, 1),
+        [Received::Rejected(RejectCause::CdrTruncated)]
+    );
+    tx.publish(&cmd).unwrap();
+    assert_eq!(take_outcomes(&mut rx, 1), [Received::Message(cmd)]);
+}
+
+/// Bytes sent as they are under the sensor frame's type name: another type on the same topic
+/// as far as DDS can tell (its CDR payload is the vector's bytes, no length).
+#[derive(Debug, Clone, Default)]
+struct RawFrame(Vec<u8>);
+
+impl Serialize for RawFrame {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut t = s.serialize_tuple(self.0.len())?;
+        for b in &self.0 {
+            t.serialize_element(b)?;
+        }
+        t.end()
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for RawFrame {
+    fn deserialize<D: serde::Deserializer<'de>>(_: D) -> Result<Self, D::Error> {
+        Err(serde::de::Error::custom("RawFrame is only ever written"))
+    }
+}
+
+impl zulu_msgs::WireCheck for RawFrame {
+    fn wire_check(&self) -> Result<(), zulu_msgs::WireFault> {
+        Ok(())
+    }
+}
+
+impl RosType for RawFrame {
+    const ROS_TYPE: &'static str = <SensorFrame as BusMessage>::ROS_TYPE;
 }

@@ -1,0 +1,295 @@
+//! Hostile bytes through the receive path of every Zulu bus message: the bodies of the fuzz
+//! targets (`fuzz_targets/`), of the unit tests that feed every single-byte corruption and
+//! random bytes to each type, and of the stable test that replays the committed corpus
+//! (`fsw/app/tests/fuzz_corpus.rs`, which includes this file by path), so CI without nightly
+//! runs the same functions.
+//!
+//! Each input goes where a subscriber's sample goes, and then where the receiving loop takes
+//! it:
+//! * [`shared_memory`]: the bytes of a message in iceoryx2 shared memory, read as the type
+//!   (valid for every bit pattern) and handed through [`zulu_bus::accept`], as the iceoryx2
+//!   subscriber does;
+//! * [`cdr_sample`]: a serialized ROS 2 sample (encapsulation header and CDR payload) through
+//!   [`zulu_bus::ros2::decode`], the ROS 2 subscriber's decoding;
+//! * then, for the types a Zulu process receives and validates, the receiver's value check:
+//!   the FSW's `check_frame` (sensor frames) and `check_ground_command`, the plant's
+//!   `check_command`.
+//!
+//! Every outcome is a [`Verdict`]; a panic anywhere is the bug the fuzzer looks for. An
+//! accepted message is also checked against what acceptance promises (flags 0/1, padding
+//! zero, finite values where the receiver requires them).
+
+use zulu_bus::{accept, BusMessage, BusRejects, Received, RejectCause};
+use zulu_fsw::frame_validation::{check_frame, Anchor, TimingRules};
+use zulu_fsw::ground_command::{check_ground_command, GroundContext};
+use zulu_fsw::SensorLimits;
+use zulu_msgs::{
+    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    SensorFrame, Time,
+};
+use zulu_plant_app::command_check::check_command;
+
+/// The message types, in the order the first input byte selects them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    SensorFrame,
+    ActuatorCommand,
+    FswTelemetry,
+    PlantTruth,
+    Health,
+    GroundCommand,
+    GroundCommandVerdict,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 7] = [
+        Kind::SensorFrame,
+        Kind::ActuatorCommand,
+        Kind::FswTelemetry,
+        Kind::PlantTruth,
+        Kind::Health,
+        Kind::GroundCommand,
+        Kind::GroundCommandVerdict,
+    ];
+
+    /// The type selected by `byte` (every byte selects one).
+    pub fn of(byte: u8) -> Kind {
+        Kind::ALL[byte as usize % Kind::ALL.len()]
+    }
+
+    /// The selector byte of this type.
+    pub fn byte(self) -> u8 {
+        Kind::ALL.iter().position(|k| *k == self).unwrap_or(0) as u8
+    }
+
+    /// Size of the type in shared memory.
+    pub fn size(self) -> usize {
+        match self {
+            Kind::SensorFrame => size_of::<SensorFrame>(),
+            Kind::ActuatorCommand => size_of::<ActuatorCommand>(),
+            Kind::FswTelemetry => size_of::<FswTelemetry>(),
+            Kind::PlantTruth => size_of::<PlantTruth>(),
+            Kind::Health => size_of::<Health>(),
+            Kind::GroundCommand => size_of::<GroundCommand>(),
+            Kind::GroundCommandVerdict => size_of::<GroundCommandVerdict>(),
+        }
+    }
+}
+
+/// What became of one input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// A message the receiver takes.
+    Accepted,
+    /// Refused by the subscriber (malformed bytes).
+    Bus(RejectCause),
+    /// A message whose values the receiver refuses (the check's cause, by name).
+    Value(&'static str),
+}
+
+/// Verdicts counted by cause: every input lands in exactly one count.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Tally {
+    pub inputs: u64,
+    pub accepted: u64,
+    pub bus: BusRejects,
+    pub value: std::collections::BTreeMap<&'static str, u64>,
+}
+
+impl Tally {
+    pub fn count(&mut self, v: Verdict) {
+        self.inputs += 1;
+        match v {
+            Verdict::Accepted => self.accepted += 1,
+            Verdict::Bus(c) => self.bus.count(c),
+            Verdict::Value(name) => *self.value.entry(name).or_default() += 1,
+        }
+    }
+
+    /// Whether every input was counted once.
+    pub fn adds_up(&self) -> bool {
+        self.accepted + self.bus.rejected() + self.value.values().sum::<u64>() == self.inputs
+    }
+}
+
+/// The FSW's view when a frame arrives: frame 99 at 0.99 s accepted last, 100 Hz.
+const ANCHOR: Anchor = Anchor {
+    seq: 99,
+    stamp_ns: 990_000_000,
+};
+const RULES: TimingRules = TimingRules {
+    period_s: 0.01,
+    tolerance_s: 0.002,
+    max_gap_s: 0.2,
+    relaxed: false,
+};
+
+/// The frame the plant's check expects an answer to: frame 100 at 1.0 s, 99 answered last.
+const ANSWERING_SEQ: u64 = 100;
+const ANSWERING_STAMP: Time = Time { sec: 1, nanosec: 0 };
+
+/// A bus message and its receiver's value check (none for the types no Zulu loop validates
+/// beyond their bytes), with what acceptance promises.
+trait Receiver: BusMessage {
+    fn values(&self) -> Verdict {
+        Verdict::Accepted
+    }
+}
+
+impl Receiver for SensorFrame {
+    /// Both as the first frame (no anchor) and as the next one after frame 99.
+    fn values(&self) -> Verdict {
+        let f = self;
+        let first = check_frame(f, None, &SensorLimits::default(), &RULES);
+        match check_frame(f, Some(ANCHOR), &SensorLimits::default(), &RULES) {
+            Ok(_) => {
+                assert!(
+                    first.is_ok(),
+                    "accepted after an anchor, refused alone: {f:?}"
+                );
+                assert!(
+                    f.gyro_rate_rad_s.iter().all(|v| v.is_finite()) && f.nav_alt_ft.is_finite(),
+                    "accepted a non-finite frame: {f:?}"
+                );
+                Verdict::Accepted
+            }
+            Err(r) => Verdict::Value(frame_cause(r)),
+        }
+    }
+}
+
+impl Receiver for ActuatorCommand {
+    fn values(&self) -> Verdict {
+        match check_command(
+            self,
+            ANSWERING_SEQ,
+            ANSWERING_STAMP,
+            Some(ANSWERING_SEQ - 1),
+        ) {
+            Ok(()) => {
+                assert!(self.rcs_throttle.iter().all(|u| u.abs() <= 1.0), "{self:?}");
+                Verdict::Accepted
+            }
+            Err(r) => Verdict::Value(command_cause(r)),
+        }
+    }
+}
+
+impl Receiver for GroundCommand {
+    fn values(&self) -> Verdict {
+        let ctx = GroundContext {
+            last_seq: Some(5),
+            now: Some(Time::from_secs_f64(20.0)),
+            max_age_s: 5.0,
+        };
+        match check_ground_command(self, &ctx) {
+            Ok(_) => {
+                assert!(self.heading_change_rad.is_finite(), "{self:?}");
+                Verdict::Accepted
+            }
+            Err(r) => Verdict::Value(ground_cause(r)),
+        }
+    }
+}
+
+impl Receiver for FswTelemetry {}
+impl Receiver for PlantTruth {}
+impl Receiver for Health {}
+impl Receiver for GroundCommandVerdict {}
+
+fn frame_cause(r: zulu_fsw::frame_validation::Rejection) -> &'static str {
+    use zulu_fsw::frame_validation::Rejection::*;
+    match r {
+        NonFinite => "non_finite",
+        OutOfRange => "out_of_range",
+        Duplicate => "duplicate",
+        OutOfOrder => "out_of_order",
+        Stale => "stale",
+    }
+}
+
+fn command_cause(r: zulu_plant_app::command_check::Rejection) -> &'static str {
+    use zulu_plant_app::command_check::Rejection::*;
+    match r {
+        NonFinite => "non_finite",
+        OutOfRange => "out_of_range",
+        Duplicate => "duplicate",
+        OutOfOrder => "out_of_order",
+        Stale => "stale",
+    }
+}
+
+fn ground_cause(r: zulu_fsw::ground_command::GroundRejection) -> &'static str {
+    use zulu_fsw::ground_command::GroundRejection::*;
+    match r {
+        NonFinite => "non_finite",
+        UnknownCode => "unknown_code",
+        OutOfRange => "out_of_range",
+        Duplicate => "duplicate",
+        OutOfOrder => "out_of_order",
+        Stale => "stale",
+    }
+}
+
+fn judge<M: Receiver>(r: Received<M>) -> Verdict {
+    match r {
+        Received::Message(m) => {
+            assert!(m.wire_check().is_ok(), "accepted with a wire fault: {m:?}");
+            m.values()
+        }
+        Received::Rejected(why) => Verdict::Bus(why),
+    }
+}
+
+/// `bytes` as the shared-memory bytes of an `M`: shorter is zero-filled, longer cut (in
+/// shared memory the size is the service's, always exact).
+fn from_shared<M: Receiver>(bytes: &[u8]) -> Verdict {
+    let mut m = M::new_zeroed();
+    let dst = m.as_mut_bytes();
+    let n = dst.len().min(bytes.len());
+    dst[..n].copy_from_slice(&bytes[..n]);
+    judge(accept(m))
+}
+
+/// `bytes` as a serialized ROS 2 sample of an `M`.
+fn from_cdr<M: Receiver>(sample: &[u8]) -> Verdict {
+    judge(zulu_bus::ros2::decode::<M>(sample))
+}
+
+/// One message's shared-memory bytes of type `kind`.
+pub fn shared_memory_of(kind: Kind, bytes: &[u8]) -> Verdict {
+    match kind {
+        Kind::SensorFrame => from_shared::<SensorFrame>(bytes),
+        Kind::ActuatorCommand => from_shared::<ActuatorCommand>(bytes),
+        Kind::FswTelemetry => from_shared::<FswTelemetry>(bytes),
+        Kind::PlantTruth => from_shared::<PlantTruth>(bytes),
+        Kind::Health => from_shared::<Health>(bytes),
+        Kind::GroundCommand => from_shared::<GroundCommand>(bytes),
+        Kind::GroundCommandVerdict => from_shared::<GroundCommandVerdict>(bytes),
+    }
+}
+
+/// One serialized ROS 2 sample of type `kind`.
+pub fn cdr_sample_of(kind: Kind, sample: &[u8]) -> Verdict {
+    match kind {
+        Kind::SensorFrame => from_cdr::<SensorFrame>(sample),
+        Kind::ActuatorCommand => from_cdr::<ActuatorCommand>(sample),
+        Kind::FswTelemetry => from_cdr::<FswTelemetry>(sample),
+        Kind::PlantTruth => from_cdr::<PlantTruth>(sample),
+        Kind::Health => from_cdr::<Health>(sample),
+        Kind::GroundCommand => from_cdr::<GroundCommand>(sample),
+        Kind::GroundCommandVerdict => from_cdr::<GroundCommandVerdict>(sample),
+    }
+}
+
+/// Fuzz entry: `data[0]` selects the type ([`Kind::of`]), the rest is its shared-memory bytes.
+pub fn shared_memory(data: &[u8]) -> Option<Verdict> {
+    let (&sel, rest) = data.split_first()?;
+    Some(shared_memory_of(Kind::of(sel), rest))
+}
+
+/// Fuzz entry: `data[0]` selects the type, the rest is a serialized ROS 2 sample.
+pub fn cdr_sample(data: &[u8]) -> Option<Verdict> {
+    let (&sel, rest) = data.split_first()?;
+    Some(cdr_sample_of(Kind::of(sel), rest))
+}
