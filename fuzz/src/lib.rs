@@ -1,7 +1,7 @@
 //! Hostile bytes through the receive path of every Zulu bus message: the bodies of the fuzz
 //! targets (`fuzz_targets/`), of the unit tests that feed every single-byte corruption and
 //! random bytes to each type, and of the stable test that replays the committed corpus
-//! (`fsw/app/tests/fuzz_corpus.rs`, which includes this file by path), so CI without nightly
+//! (`tests/tests/fuzz_corpus.rs`, which includes this file by path), so CI without nightly
 //! runs the same functions.
 //!
 //! Each input goes where a subscriber's sample goes, and then where the receiving loop takes
@@ -24,7 +24,7 @@ use zulu_fsw::frame_validation::{check_frame, Anchor, TimingRules};
 use zulu_fsw::ground_command::{check_ground_command, GroundContext};
 use zulu_fsw::SensorLimits;
 use zulu_msgs::{
-    ActuatorCommand, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
+    ActuatorCommand, Flag, FswTelemetry, GroundCommand, GroundCommandVerdict, Health, PlantTruth,
     SensorFrame, Time,
 };
 use zulu_plant_app::command_check::check_command;
@@ -292,4 +292,93 @@ pub fn shared_memory(data: &[u8]) -> Option<Verdict> {
 pub fn cdr_sample(data: &[u8]) -> Option<Verdict> {
     let (&sel, rest) = data.split_first()?;
     Some(cdr_sample_of(Kind::of(sel), rest))
+}
+
+/// A message of each type that its receiver accepts (frame 100 at 1.0 s after frame 99, the
+/// answer to it, a ground command after command 5 at 20 s), every flag set where it has any:
+/// its shared-memory bytes and its serialized ROS 2 sample (little-endian CDR).
+pub fn valid(kind: Kind) -> (Vec<u8>, Vec<u8>) {
+    fn both<M: BusMessage>(m: &M) -> (Vec<u8>, Vec<u8>) {
+        let mut cdr = vec![0x00, 0x01, 0x00, 0x00];
+        cdr.extend(cdr_encoding::to_vec::<M, byteorder::LittleEndian>(m).unwrap());
+        (m.as_bytes().to_vec(), cdr)
+    }
+    let t = Time::from_secs_f64(1.0);
+    match kind {
+        Kind::SensorFrame => both(&SensorFrame {
+            seq: 100,
+            stamp: t,
+            gyro_rate_rad_s: [0.01, -0.02, 0.003],
+            accel_specific_force_ft_s2: [60.0, 0.5, -1.0],
+            nav_euler_rad: [0.01, 0.8, 1.5],
+            nav_vel_ned_ft_s: [700.0, 20.0, -300.0],
+            nav_lat_rad: 0.6,
+            nav_lon_rad: -2.0,
+            nav_alt_ft: 43_500.0,
+            nav_gamma_rad: 0.4,
+            nav_heading_rad: 0.05,
+            gimbal_pitch_rad: [0.012; 3],
+            gimbal_yaw_rad: [-0.001; 3],
+            engine_on: [Flag::TRUE, Flag::TRUE, Flag::TRUE],
+            stage: 1,
+            ..Default::default()
+        }),
+        Kind::ActuatorCommand => both(&ActuatorCommand {
+            seq: 100,
+            stamp: t,
+            gimbal_pitch_cmd_rad: [0.01, 0.012, 0.0],
+            gimbal_yaw_cmd_rad: [0.001, -0.001, 0.0],
+            rcs_throttle: [0.25, -0.5],
+            ignite_stage1: Flag::TRUE,
+            separate_stage1: Flag::TRUE,
+            ignite_stage2: Flag::TRUE,
+            separate_stage2: Flag::TRUE,
+            ignite_stage3: Flag::TRUE,
+            cutoff: Flag::TRUE,
+            phase: 2,
+            safe_mode: Flag::TRUE,
+        }),
+        Kind::FswTelemetry => both(&FswTelemetry {
+            seq: 100,
+            stamp: t,
+            phase: 2,
+            safe_mode: Flag::TRUE,
+            alpha_est_rad: 0.01,
+            consecutive_bad: 3,
+            overruns: 7,
+            ground_safe_hold: Flag::TRUE,
+            ..Default::default()
+        }),
+        Kind::PlantTruth => both(&PlantTruth {
+            seq: 100,
+            stamp: t,
+            stage: 2,
+            alt_ft: 43_500.0,
+            wind_ned_ft_s: [1.0, 2.0, 3.0],
+            ..Default::default()
+        }),
+        Kind::Health => both(&Health {
+            seq: 3,
+            stamp: t,
+            node: 1,
+            state: 1,
+            peer_last_seq: 99,
+            ..Default::default()
+        }),
+        Kind::GroundCommand => both(&GroundCommand {
+            seq: 6,
+            stamp: Time::from_secs_f64(19.5),
+            code: 3,
+            heading_change_rad: 0.01,
+            ..Default::default()
+        }),
+        Kind::GroundCommandVerdict => both(&GroundCommandVerdict {
+            seq: 1,
+            stamp: t,
+            command_seq: 6,
+            command_code: 3,
+            code: 0,
+            ..Default::default()
+        }),
+    }
 }
