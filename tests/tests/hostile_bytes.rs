@@ -172,7 +172,7 @@ fn random_bytes_are_always_one_counted_verdict() {
             let mut sample = vec![0x00, 0x01, 0x00, 0x00];
             sample.extend(&bytes);
             // One in four with a random encapsulation.
-            if rng.next() % 4 == 0 {
+            if rng.next().is_multiple_of(4) {
                 sample[0] = rng.next() as u8;
                 sample[1] = rng.next() as u8;
             }

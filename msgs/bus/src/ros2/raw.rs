@@ -121,7 +121,7 @@ impl<const ID: u16> RawWriter<ID> {
         while Instant::now() < end {
             let left = end.saturating_duration_since(Instant::now());
             let step = left.min(Duration::from_millis(100));
-            if let Ok(true) = self.writer.wait_for_acknowledgments(step.into()) {
+            if let Ok(true) = self.writer.wait_for_acknowledgments(step) {
                 return true;
             }
         }
