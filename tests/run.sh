@@ -36,6 +36,13 @@ cargo fmt --all -- --check
 echo "== cargo clippy (every target, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
+# The end-to-end tests start the `zulu`, `fsw` and `plant` binaries. `cargo test` builds a
+# package's binaries only for that package's own integration tests, so on a clean clone
+# `target/release/zulu` and `fsw` would not exist: build every binary and example first, in the
+# same profile, so the test run and the ROS 2 suite below reuse them.
+echo "== cargo build (every binary and example, release)"
+cargo build --release --locked --workspace --bins --examples
+
 echo "== cargo test (workspace, release: the flight tests fly whole missions)"
 cargo test --workspace --release --locked
 
@@ -50,10 +57,7 @@ fi
 
 # --- ROS 2 (tests/ros2, docs/ros2.md) ------------------------------------------------------
 echo "== ROS 2 interop: rclpy (Jazzy wheels from PyPI, cached venv) against the Rust transport"
-# The launcher, both processes and the example publisher. Same selection and profile as the
-# `cargo test --workspace --release` above (which compiles bins and examples too), so this
-# reuses its artifacts instead of rebuilding with another feature set.
-cargo build --release --locked --workspace --bins --examples
+# The launcher, both processes and the example publisher were built above, before the tests.
 ros2_target_dir=$(cargo metadata --format-version 1 --no-deps --locked |
   python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 ros2_venv=$(tests/ros2/setup_venv.sh)

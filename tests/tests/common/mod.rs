@@ -1,8 +1,8 @@
 //! What the end-to-end test files share: the `zulu` launcher with the `plant` and `fsw` it
 //! starts, the shipped configs, fresh output folders, and one `zulu fly` run.
 //!
-//! `fsw` and `plant` live in other packages: `cargo test --workspace` builds them next to
-//! `zulu`; a test run that lacks them says how to build them.
+//! `zulu`, `fsw` and `plant` live in other packages, and `cargo test` does not build another
+//! package's binaries: `tests/run.sh` builds them first; a test run that lacks them says how.
 
 #![allow(dead_code)]
 
@@ -17,8 +17,8 @@ pub fn zulu_checked() -> Result<PathBuf, String> {
         let p = zulu.with_file_name(sibling);
         if !p.is_file() {
             return Err(format!(
-                "{} is not built. Build the workspace's binaries first (cargo test --workspace \
-                 does, or: cargo build --release -p zulu_harness -p zulu_plant_app -p zulu_fsw_app)",
+                "{} is not built. Build the workspace's binaries first (tests/run.sh does, or: \
+                 cargo build --release --workspace --bins)",
                 p.display()
             ));
         }
