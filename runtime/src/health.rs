@@ -37,9 +37,11 @@ impl HealthReporter {
         self.state
     }
 
-    /// The heartbeat to send at `frame`, if one is due (period elapsed or state changed).
+    /// The heartbeat to send at `frame`, if one is due (period elapsed or state changed),
+    /// stamped with `clock` (read only when one is due).
     pub fn tick(
         &mut self,
+        clock: &impl crate::Clock,
         frame: u64,
         stamp: Time,
         state: NodeState,
@@ -59,7 +61,7 @@ impl HealthReporter {
         Some(Health {
             seq: self.seq,
             stamp,
-            monotonic_ns: super::monotonic_ns(),
+            monotonic_ns: clock.now_ns(),
             node: self.node as u8,
             state: state as u8,
             peer_last_seq: stats.peer_last_seq,

@@ -28,7 +28,7 @@ mod tap;
 
 use std::path::PathBuf;
 
-pub use clock::{monotonic_ns, sleep_until_ns};
+pub use clock::{monotonic_ns, Clock, ManualClock, MonotonicClock};
 pub use decimate::Decimator;
 pub use event_log::{say, EventLog};
 pub use health::{HealthReporter, PeerStats};
@@ -74,6 +74,7 @@ pub struct ProcArgs {
 /// frame (measured: the nominal flight beside two CPU hogs took 18 s with the yields, 1.0 s
 /// without). The recorder threads still get a CPU: the scheduler preempts the spinner.
 pub fn poll_until<T>(
+    clock: &impl Clock,
     deadline_ns: u64,
     yield_cpu: bool,
     mut poll: impl FnMut() -> Option<T>,
@@ -85,14 +86,14 @@ pub fn poll_until<T>(
         }
         spins = spins.wrapping_add(1);
         if spins.is_multiple_of(64) {
-            if monotonic_ns() >= deadline_ns || stop_requested() {
+            if clock.now_ns() >= deadline_ns || stop_requested() {
                 return None;
             }
             if yield_cpu {
                 std::thread::yield_now();
             }
         } else {
-            std::hint::spin_loop();
+            clock.pause();
         }
     }
 }
@@ -105,9 +106,13 @@ const HANDSHAKE_NAP_NS: u64 = 100_000;
 /// 100 us, then polls every 100 us asleep, until `poll` returns `Some`, a stop is requested
 /// or `deadline_ns` passes. A peer still starting needs milliseconds and may need this
 /// process's CPU for them; a peer that is already up answers within the spin.
-pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option<T> {
-    let spin_until_ns = monotonic_ns() + HANDSHAKE_SPIN_NS;
-    poll_rt(spin_until_ns, deadline_ns, HANDSHAKE_NAP_NS, poll)
+pub fn handshake<T>(
+    clock: &impl Clock,
+    deadline_ns: u64,
+    poll: impl FnMut() -> Option<T>,
+) -> Option<T> {
+    let spin_until_ns = clock.now_ns() + HANDSHAKE_SPIN_NS;
+    poll_rt(clock, spin_until_ns, deadline_ns, HANDSHAKE_NAP_NS, poll)
 }
 
 /// Lockstep wait for the peer's message, up to `deadline_ns`. Unpaced: [`poll_until`] (the
@@ -118,15 +123,22 @@ pub fn handshake<T>(deadline_ns: u64, poll: impl FnMut() -> Option<T>) -> Option
 /// `spin_ns`: [`PACED_ANSWER_SPIN_NS`] for the plant's wait on the answer,
 /// [`PACED_FRAME_SPIN_NS`] for the FSW's wait on the next frame.
 pub fn poll_lockstep<T>(
+    clock: &impl Clock,
     lc: &LoopConfig,
     deadline_ns: u64,
     spin_ns: u64,
     poll: impl FnMut() -> Option<T>,
 ) -> Option<T> {
     if lc.lockstep_naps {
-        poll_rt(monotonic_ns() + spin_ns, deadline_ns, RT_PEER_NAP_NS, poll)
+        poll_rt(
+            clock,
+            clock.now_ns() + spin_ns,
+            deadline_ns,
+            RT_PEER_NAP_NS,
+            poll,
+        )
     } else {
-        poll_until(deadline_ns, lc.lockstep_yield, poll)
+        poll_until(clock, deadline_ns, lc.lockstep_yield, poll)
     }
 }
 
@@ -155,6 +167,7 @@ pub const RT_PEER_NAP_NS: u64 = 50_000;
 /// The spin covers the normal case (the peer answers in microseconds); the naps keep a
 /// SCHED_FIFO thread from holding its core for a whole frame when the peer is late or gone.
 pub fn poll_rt<T>(
+    clock: &impl Clock,
     spin_until_ns: u64,
     deadline_ns: u64,
     nap_ns: u64,
@@ -167,15 +180,80 @@ pub fn poll_rt<T>(
         }
         spins = spins.wrapping_add(1);
         if !spins.is_multiple_of(16) {
-            std::hint::spin_loop();
+            clock.pause();
             continue;
         }
-        let now = monotonic_ns();
+        let now = clock.now_ns();
         if now >= deadline_ns || stop_requested() {
             return None;
         }
         if now >= spin_until_ns {
-            sleep_until_ns((now + nap_ns).min(deadline_ns), stop_requested);
+            clock.sleep_until_ns((now + nap_ns).min(deadline_ns), stop_requested);
         }
+    }
+}
+
+#[cfg(test)]
+mod wait_tests {
+    //! The wait primitives on a manual clock: deadlines reached in manual time, spin then
+    //! naps, a message taken at once; no wall-clock sleep.
+    use super::*;
+
+    const US: u64 = 1_000;
+
+    #[test]
+    fn poll_until_ends_at_its_deadline_in_polls_of_manual_time() {
+        let clock = ManualClock::new(0, US);
+        let mut polls = 0u64;
+        let got: Option<()> = poll_until(&clock, 10_000 * US, false, || {
+            polls += 1;
+            None
+        });
+        assert_eq!(got, None);
+        // 63 of every 64 polls pause one step; the deadline is checked on the 64th.
+        let now = clock.now_ns();
+        assert!((10_000 * US..10_000 * US + 64 * US).contains(&now), "{now}");
+        assert_eq!(polls % 64, 0);
+        let mut n = 0;
+        assert_eq!(
+            poll_until(&clock, 0, false, || {
+                n += 1;
+                (n == 3).then_some(n)
+            }),
+            Some(3),
+            "a message is taken before any deadline check"
+        );
+    }
+
+    #[test]
+    fn poll_rt_spins_until_its_spin_time_then_naps_to_the_deadline() {
+        let clock = ManualClock::new(0, US);
+        let mut polls_at = Vec::new();
+        let got: Option<()> = poll_rt(&clock, 100 * US, 1_000 * US, 50 * US, || {
+            polls_at.push(clock.now_ns());
+            None
+        });
+        assert_eq!(got, None);
+        assert!(clock.now_ns() >= 1_000 * US);
+        // After the spin the polls are a nap apart (plus the 15 pauses of a check period),
+        // and the last nap ends at the deadline, not past it.
+        let spun = polls_at.iter().filter(|&&t| t < 100 * US).count();
+        assert!(spun >= 100, "{spun}");
+        let napped = polls_at.len() - spun;
+        assert!(
+            napped < 16 * (900 / 50 + 2),
+            "{napped} polls after the spin"
+        );
+        assert!(clock.now_ns() < 1_000 * US + 16 * US);
+    }
+
+    #[test]
+    fn a_handshake_gives_up_at_its_deadline_and_takes_an_answer_at_once() {
+        let clock = ManualClock::new(5_000, US);
+        assert_eq!(handshake(&clock, 5_000 + 20_000 * US, || None::<()>), None);
+        assert!(clock.now_ns() >= 5_000 + 20_000 * US);
+        let before = clock.now_ns();
+        assert_eq!(handshake(&clock, 0, || Some(7)), Some(7));
+        assert_eq!(clock.now_ns(), before);
     }
 }

@@ -43,7 +43,7 @@ impl PlantModel for ToyPlant {
             ..Default::default()
         }
     }
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), zulu_plant::PlantError> {
         self.vel_ft_s += (30.0 - 100.0 * cmd.gimbal_pitch_cmd_rad[0]) * self.dt;
         self.alt_ft += self.vel_ft_s * self.dt;
         self.k += 1;
@@ -384,7 +384,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
         fn truth(&self) -> PlantTruth {
             self.toy.truth()
         }
-        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), zulu_plant::PlantError> {
             if self.toy.k == 50 {
                 let last = self.toy.sensors();
                 let mut nan = last;

@@ -108,7 +108,7 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
 
     /// Prints the verdicts still queued, stops the printer, closes the record (its writer
     /// drains the queue first). A record that could not be written fails the run.
-    pub fn finish(self) -> Result<(), String> {
+    pub fn finish(self) -> Result<(), crate::FswAppError> {
         if let Some(log) = self.log {
             log.finish();
         }
@@ -124,7 +124,7 @@ impl<F: FlightComputer, I: GroundInbox> WithGroundCommands<F, I> {
         record
             .finish()
             .map(|_| ())
-            .map_err(|e| format!("fsw: ground-command record: {e}"))
+            .map_err(crate::FswAppError::GroundRecord)
     }
 
     /// Ground-command rows the recorder could not take (real time only; lockstep waits).

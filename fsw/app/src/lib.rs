@@ -14,16 +14,22 @@
 //! and the loop has no deadline. A plant silent for `peer_timeout_frames` frame lengths puts
 //! the FSW in safe mode, said on stderr and in its `Health`.
 
+pub mod cycle;
+mod error;
 mod ground;
+#[cfg(test)]
+mod loop_tests;
 mod reoffer;
 mod run;
+pub mod wait;
 
+pub use error::FswAppError;
 pub use ground::{
     verdict_code, GroundInbox, GroundVerdict, WithGroundCommands, GROUND_COMMANDS_PER_FRAME,
     GROUND_QUEUE_CAPACITY,
 };
 pub use reoffer::{Reoffers, ANSWERS_AGAIN_MAX};
-pub use run::{run_fsw, run_fsw_tapped, FswStats};
+pub use run::{run_fsw, run_fsw_clocked, run_fsw_tapped, FswStats};
 
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 

@@ -8,7 +8,8 @@ use zulu_bus::ros2::Ros2Node;
 use zulu_bus::{BusNode, Topic};
 use zulu_fsw::{FlightSoftware, FswConfig, FswParams};
 use zulu_fsw_app::{
-    run_fsw_tapped, FlightComputer, GroundVerdict, WithGroundCommands, GROUND_QUEUE_CAPACITY,
+    run_fsw_tapped, FlightComputer, FswAppError, GroundVerdict, WithGroundCommands,
+    GROUND_QUEUE_CAPACITY,
 };
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 use zulu_runtime::config::{Mode, ProcessConfig, ProcessTables, Transport};
@@ -47,17 +48,15 @@ impl FlightComputer for Fsw {
     }
 }
 
-fn run(args: &ProcArgs) -> Result<(), String> {
-    let cfg = ProcessConfig::<FswConfig>::load(&args.config, "fsw", FswConfig::validate)
-        .map_err(|e| e.to_string())?;
+fn run(args: &ProcArgs) -> Result<(), FswAppError> {
+    let cfg = ProcessConfig::<FswConfig>::load(&args.config, "fsw", FswConfig::validate)?;
     // The FSW's cycle is the bus frame: a process file whose two rates disagree is refused.
     if f64::from(cfg.own.rate_hz) != cfg.tables.process.frame_rate_hz {
-        return Err(format!(
-            "{}: fsw.rate_hz = {} but process.frame_rate_hz = {}: the FSW cycles once per frame",
-            args.config.display(),
-            cfg.own.rate_hz,
-            cfg.tables.process.frame_rate_hz
-        ));
+        return Err(FswAppError::RateMismatch {
+            file: args.config.clone(),
+            fsw_rate_hz: cfg.own.rate_hz,
+            frame_rate_hz: cfg.tables.process.frame_rate_hz,
+        });
     }
     let lc = LoopConfig::new(&cfg.tables, Role::Fsw, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
@@ -66,19 +65,21 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("fsw: warning: {w}"));
         }
     }
-    let params = FswParams::load_default().map_err(|e| format!("FSW parameters: {e}"))?;
-    let fc = Fsw(FlightSoftware::new(params, cfg.own.clone()).map_err(|e| e.to_string())?);
+    let params = FswParams::load_default().map_err(FswAppError::Params)?;
+    let fc =
+        Fsw(FlightSoftware::new(params, cfg.own.clone()).map_err(FswAppError::FlightSoftware)?);
     match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
-            let prefix = RunPrefix::new(&args.prefix)?;
-            let mut node = Iox2Node::open(&prefix, "fsw").map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Fsw, None)?;
+            let prefix = RunPrefix::new(&args.prefix).map_err(FswAppError::RunPrefix)?;
+            let mut node = Iox2Node::open(&prefix, "fsw")?;
+            let side =
+                Ros2Side::new(&cfg.tables, Role::Fsw, None).map_err(FswAppError::Ros2Side)?;
             fly(&mut node, side, &cfg.tables, fc, &lc, args)
         }
         Transport::Ros2 => {
-            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Fsw))
-                .map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Fsw, Some(&node))?;
+            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Fsw))?;
+            let side = Ros2Side::new(&cfg.tables, Role::Fsw, Some(&node))
+                .map_err(FswAppError::Ros2Side)?;
             fly(&mut node, side, &cfg.tables, fc, &lc, args)
         }
     }
@@ -95,16 +96,17 @@ fn fly<N: BusNode>(
     fc: Fsw,
     lc: &LoopConfig,
     args: &ProcArgs,
-) -> Result<(), String> {
+) -> Result<(), FswAppError> {
     let inbox = if cfg.ros2.ground_commands {
-        side.subscribe::<GroundCommand>(Topic::GroundCommand.name(), GROUND_QUEUE_CAPACITY)?
+        side.subscribe::<GroundCommand>(Topic::GroundCommand.name(), GROUND_QUEUE_CAPACITY)
+            .map_err(FswAppError::Ros2Side)?
     } else {
         None
     };
     let lossless = lc.mode == zulu_runtime::config::Mode::Lockstep;
-    let mut fc = WithGroundCommands::new(fc, inbox, &args.out, lossless)
-        .map_err(|e| format!("ground-command log or record: {e}"))?;
-    side.start()?;
+    let mut fc =
+        WithGroundCommands::new(fc, inbox, &args.out, lossless).map_err(FswAppError::GroundOpen)?;
+    side.start().map_err(FswAppError::Ros2Side)?;
     let flown = run_fsw_tapped(node, &mut fc, lc, &args.out, side.tap());
     let recorded = fc.finish();
     side.stop();

@@ -1,67 +1,22 @@
-//! The FSW's cycle loop, lockstep or real time.
+//! The FSW process loop, thin: set up and handshake, then `loop { wait; cycle.step }` with
+//! the mode's wait strategy, then teardown. What a cycle does is in [`crate::cycle`], how it
+//! waits in [`crate::wait`].
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
-use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
+use zulu_bus::BusNode;
+use zulu_msgs::{NodeId, NodeState};
 use zulu_runtime::config::Mode;
-use zulu_runtime::record::RecordSink;
-pub use zulu_runtime::record_types::FswRecord;
-use zulu_runtime::record_types::{record_path, stem, FswTiming};
 pub use zulu_runtime::stats::FswStats;
 use zulu_runtime::stats::{write_stats, FSW_STATS_FILE};
 use zulu_runtime::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
-    PeerEvent, PeerStats, PeerWatch, PACED_FRAME_SPIN_NS, RT_PEER_NAP_NS,
+    current_nice, handshake, make_realtime, pin_current_thread, stop_requested, Clock, EventLog,
+    HealthReporter, LoopConfig, MonitorTap, MonotonicClock, PeerStats, PeerWatch,
 };
 
-use crate::{FlightComputer, Reoffers};
-
-/// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
-/// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
-/// arrives (not two), and the plant's Finished, sent once after its last frame, is still seen
-/// within a few microseconds (unpaced; a paced wait naps, and then within about 0.5 ms). The
-/// count runs across frames, so the heartbeats (one every `health_period_frames`) are drained
-/// as they come.
-const PLANT_HEALTH_EVERY_POLLS: u64 = 64;
-
-fn bus(e: BusError) -> String {
-    e.to_string()
-}
-
-/// The FSW's publish failures. A refused publish of telemetry or a heartbeat loses that
-/// sample only, so it is counted and said once, and the flight goes on. A refused real-time
-/// command is counted too: the plant holds the previous command and counts the miss, as for
-/// any late answer. In lockstep a refused command is fatal: the plant waits for every answer,
-/// and a flight that lost one is no longer the deterministic flight lockstep promises.
-#[derive(Default)]
-struct Published {
-    failures: u64,
-    said: bool,
-}
-
-impl Published {
-    /// Whether `r` went out; a failure is counted, and said the first time.
-    fn check(&mut self, what: &str, r: Result<(), BusError>, log: &mut EventLog) -> bool {
-        let Err(e) = r else { return true };
-        self.failures += 1;
-        if !self.said {
-            self.said = true;
-            log.say(format!(
-                "fsw: warning: {what} publish refused: {e} (counted in publish_failures; said once)"
-            ));
-        }
-        false
-    }
-}
-
-// The frame travels by value: boxing it would allocate once per cycle in the loop.
-#[allow(clippy::large_enum_variant)]
-enum Wake {
-    Frame(SensorFrame),
-    PlantFinished,
-}
+use crate::cycle::{FswCycle, FswEndpoints, FswRecorders, Published};
+use crate::wait::{FswWait, LockstepWait, RealtimeWait};
+use crate::{FlightComputer, FswAppError, Reoffers};
 
 /// Runs `fc` on `node` until the plant says the flight is over, or a signal; records into `out`.
 pub fn run_fsw<N: BusNode, F: FlightComputer>(
@@ -69,7 +24,7 @@ pub fn run_fsw<N: BusNode, F: FlightComputer>(
     fc: &mut F,
     lc: &LoopConfig,
     out: &Path,
-) -> Result<FswStats, String> {
+) -> Result<FswStats, FswAppError> {
     run_fsw_tapped(node, fc, lc, out, None)
 }
 
@@ -81,10 +36,60 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     fc: &mut F,
     lc: &LoopConfig,
     out: &Path,
-    mut tap: Option<&mut MonitorTap>,
-) -> Result<FswStats, String> {
+    tap: Option<&mut MonitorTap>,
+) -> Result<FswStats, FswAppError> {
+    run_fsw_clocked(node, fc, lc, out, tap, &MonotonicClock)
+}
+
+/// As [`run_fsw_tapped`], on `clock` (tests: a [`zulu_runtime::ManualClock`]; `lc`'s epoch
+/// is on that clock's time line).
+pub fn run_fsw_clocked<N: BusNode, F: FlightComputer, C: Clock>(
+    node: &mut N,
+    fc: &mut F,
+    lc: &LoopConfig,
+    out: &Path,
+    tap: Option<&mut MonitorTap>,
+    clock: &C,
+) -> Result<FswStats, FswAppError> {
+    let mut cycle = set_up(node, fc, lc, out, tap, clock)?;
+    let end_reason = match lc.mode {
+        Mode::Lockstep => fly(&mut cycle, LockstepWait, clock)?,
+        Mode::Realtime => fly(&mut cycle, RealtimeWait, clock)?,
+    };
+    tear_down(cycle, end_reason, out, clock)
+}
+
+/// The loop: wait, step, until the flight is over or a signal; the end reason.
+fn fly<N: BusNode, F: FlightComputer>(
+    cycle: &mut FswCycle<'_, N, F>,
+    mut wait: impl FswWait,
+    clock: &impl Clock,
+) -> Result<String, FswAppError> {
+    loop {
+        if stop_requested() {
+            return Ok("stopped by signal".to_string());
+        }
+        let woken = wait.wait(cycle, clock)?;
+        if let Some(reason) = cycle.step(woken, clock)? {
+            return Ok(reason);
+        }
+    }
+}
+
+/// Scheduler set-up, endpoints, the start-up handshake with the plant, the recorders.
+pub(crate) fn set_up<'a, N: BusNode, F: FlightComputer>(
+    node: &mut N,
+    fc: &'a mut F,
+    lc: &'a LoopConfig,
+    out: &Path,
+    tap: Option<&'a mut MonitorTap>,
+    clock: &impl Clock,
+) -> Result<FswCycle<'a, N, F>, FswAppError> {
+    if crate::cycle::stall_requested(lc) && !cfg!(feature = "fault-injection") {
+        return Err(FswAppError::FaultInjectionNotBuilt);
+    }
     let mut stats = FswStats::default();
-    let mut log = EventLog::spawn(256).map_err(|e| format!("fsw: event log: {e}"))?;
+    let mut log = EventLog::spawn(256).map_err(FswAppError::EventLog)?;
     pin_current_thread(lc.core, &mut stats.rt);
     if lc.mode == Mode::Realtime {
         make_realtime(lc.fifo_priority, lc.sched_fifo, lc.mlockall, &mut stats.rt);
@@ -95,325 +100,74 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     for w in &stats.rt.warnings {
         log.say(format!("fsw: warning: {w}"));
     }
-    let mut sensors = node
-        .subscriber::<SensorFrame>(Topic::SensorFrame)
-        .map_err(bus)?;
-    let mut plant_health = node.subscriber::<Health>(Topic::PlantHealth).map_err(bus)?;
-    let mut commands = node
-        .publisher::<ActuatorCommand>(Topic::ActuatorCommand)
-        .map_err(bus)?;
-    // On a ROS 2 bus the ROS 2 side publishes telemetry (at its rate), not the loop.
-    let mut telemetry = lc
-        .bus_monitoring
-        .then(|| node.publisher::<FswTelemetry>(Topic::FswTelemetry))
-        .transpose()
-        .map_err(bus)?;
-    let mut health_pub = node.publisher::<Health>(Topic::FswHealth).map_err(bus)?;
-
-    let deadline = monotonic_ns() + lc.connect_timeout_ns;
-    let connected = handshake(deadline, || {
-        (commands.subscriber_count() > 0 && sensors.publisher_count() > 0).then_some(())
-    });
-    if connected.is_none() {
-        return Err(format!(
-            "fsw: the plant did not connect within {:.1} s",
-            lc.connect_timeout_ns as f64 * 1e-9
-        ));
+    let ep = FswEndpoints::<N>::open(node, lc)?;
+    let deadline = clock.now_ns() + lc.connect_timeout_ns;
+    if handshake(clock, deadline, || ep.connected().then_some(())).is_none() {
+        return Err(FswAppError::NotConnected {
+            timeout_s: lc.connect_timeout_ns as f64 * 1e-9,
+        });
     }
-    let lossless = lc.mode == Mode::Lockstep;
-    let mut rec =
-        RecordSink::<FswRecord>::spawn(&record_path(out, stem::FSW_RECORD), 4096, lossless)
-            .map_err(|e| format!("fsw: cannot record into {}: {e}", out.display()))?;
-    let mut health_rec =
-        RecordSink::<Health>::spawn(&record_path(out, stem::FSW_HEALTH), 256, lossless)
-            .map_err(|e| format!("fsw: cannot record health: {e}"))?;
-    let mut timing_rec = match lc.mode {
-        Mode::Realtime => Some(
-            RecordSink::<FswTiming>::spawn(&record_path(out, stem::FSW_TIMING), 4096, false)
-                .map_err(|e| format!("fsw: cannot record timing: {e}"))?,
-        ),
-        Mode::Lockstep => None,
-    };
+    let records = FswRecorders::spawn(out, lc.mode)?;
+    Ok(FswCycle {
+        lc,
+        fc,
+        ep,
+        records,
+        tap,
+        log,
+        stats,
+        health: HealthReporter::new(NodeId::Fsw, lc.health_period_frames),
+        watch: PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, clock.now_ns()),
+        published: Published::default(),
+        #[cfg(feature = "fault-injection")]
+        stall: crate::cycle::Stall::new(lc),
+        k: 0,
+        last_seq: 0,
+        last_stamp: zulu_msgs::Time::default(),
+        empty_polls: 0,
+        reoffers: Reoffers::default(),
+    })
+}
 
-    let mut health = HealthReporter::new(NodeId::Fsw, lc.health_period_frames);
-    let mut watch = PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, monotonic_ns());
-    let mut last_seq = 0u64;
-    let mut last_stamp = zulu_msgs::Time::default();
-    let mut published = Published::default();
-    let mut stall_pending = lc.inject_stall_at_s >= 0.0 && lc.inject_stall_ns > 0;
-    let mut k: u64 = 0;
-    let mut empty_polls: u64 = 0;
-    // Lockstep: copies of a frame answered late, offered again by the plant's watchdog.
-    let mut reoffers = Reoffers::default();
-
-    let plant_finished = |h: &mut N::Sub<Health>| -> bool {
-        let mut done = false;
-        while let Ok(Some(m)) = h.try_recv() {
-            done |= m.state == NodeState::Finished as u8;
-        }
-        done
-    };
-
-    let end_reason = loop {
-        if stop_requested() {
-            break "stopped by signal".to_string();
-        }
-        let release_ns = lc.fsw_release_ns(k);
-        let woke_ns;
-        let wake = match lc.mode {
-            Mode::Lockstep => {
-                let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                let mut bus_err = None;
-                let w = poll_lockstep(lc, deadline, PACED_FRAME_SPIN_NS, || {
-                    match sensors.try_recv() {
-                        Ok(Some(f)) => match reoffers.answer_again(&f) {
-                            Some(cmd) => {
-                                stats.frames_reoffered += 1;
-                                if stats.frames_reoffered == 1 {
-                                    log.say(format!(
-                                    "fsw: frame {} offered again (the plant's watchdog: the answer was late): answered again, not stepped again",
-                                    f.seq
-                                ));
-                                }
-                                // The plant is talking; a refused repeat loses nothing the plant
-                                // has not had (or will not be offered again): counted, not fatal.
-                                if watch.heard(monotonic_ns()) == Some(PeerEvent::Recovered) {
-                                    log.say(format!(
-                                        "fsw: plant back at t = {:.2} s",
-                                        f.stamp.as_secs_f64()
-                                    ));
-                                }
-                                published.check(
-                                    "command (answered again)",
-                                    commands.publish(&cmd),
-                                    &mut log,
-                                );
-                                None
-                            }
-                            None => Some(Wake::Frame(f)),
-                        },
-                        Ok(None) => {
-                            empty_polls += 1;
-                            (empty_polls.is_multiple_of(PLANT_HEALTH_EVERY_POLLS)
-                                && plant_finished(&mut plant_health))
-                            .then_some(Wake::PlantFinished)
-                        }
-                        Err(e) => {
-                            bus_err = Some(e.to_string());
-                            Some(Wake::PlantFinished)
-                        }
-                    }
-                });
-                if let Some(e) = bus_err {
-                    return Err(format!("fsw: {e}"));
-                }
-                // Lockstep keeps no timing record: no clock reads it would not use.
-                woke_ns = 0;
-                w
-            }
-            Mode::Realtime => {
-                // Released a lead before the plant's frame, then waiting on the frame itself
-                // (spin, then naps), up to the time its command is due back at the plant:
-                // the answer leaves within microseconds of the publish.
-                sleep_until_ns(release_ns, stop_requested);
-                woke_ns = monotonic_ns();
-                let spin_until = lc.frame_release_ns(k) + lc.poll_spin_ns;
-                let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
-                    // Frame k or newer, the newest; older ones are skipped and counted: a
-                    // frame before k was due back at the plant before this release, so
-                    // answering it would only be a late command.
-                    let mut latest = None;
-                    loop {
-                        match sensors.try_recv() {
-                            Ok(Some(f)) if f.seq < k => stats.frames_skipped += 1,
-                            Ok(Some(f)) => {
-                                if latest.is_some() {
-                                    stats.frames_skipped += 1;
-                                }
-                                latest = Some(f);
-                            }
-                            Ok(None) => return latest.map(Ok),
-                            Err(e) => return Some(Err(e.to_string())),
-                        }
-                    }
-                });
-                match got {
-                    Some(Ok(f)) => Some(Wake::Frame(f)),
-                    Some(Err(e)) => return Err(format!("fsw: {e}")),
-                    None => plant_finished(&mut plant_health).then_some(Wake::PlantFinished),
-                }
-            }
-        };
-        stats.cycles += 1;
-        let mut compute_ns = 0;
-        let mut step_ns = 0;
-        let mut deadline_miss = false;
-        let mut had_frame = false;
-        match wake {
-            Some(Wake::PlantFinished) => break "plant finished the flight".to_string(),
-            Some(Wake::Frame(frame)) => {
-                had_frame = true;
-                let taken_ns = monotonic_ns();
-                if watch.heard(taken_ns) == Some(PeerEvent::Recovered) {
-                    log.say(format!(
-                        "fsw: plant back at t = {:.2} s",
-                        frame.stamp.as_secs_f64()
-                    ));
-                }
-                if stall_pending && frame.stamp.as_secs_f64() >= lc.inject_stall_at_s {
-                    stall_pending = false;
-                    log.say(format!(
-                        "fsw: injecting a {:.1} ms stall (test key timing.inject_stall_ms)",
-                        lc.inject_stall_ns as f64 * 1e-6
-                    ));
-                    let until = monotonic_ns() + lc.inject_stall_ns;
-                    while monotonic_ns() < until {
-                        std::hint::spin_loop();
-                    }
-                }
-                let timed = lc.mode == Mode::Realtime;
-                let step_start_ns = if timed { monotonic_ns() } else { 0 };
-                let cmd = fc.step(&frame);
-                reoffers.stepped(frame, cmd);
-                if timed {
-                    step_ns = monotonic_ns() - step_start_ns;
-                }
-                let sent = commands.publish(&cmd);
-                let sent_ns = monotonic_ns();
-                if lc.mode == Mode::Lockstep {
-                    sent.map_err(bus)?;
-                } else if !published.check("command", sent, &mut log)
-                    || sent_ns > lc.command_due_ns(frame.seq)
-                {
-                    deadline_miss = true;
-                    stats.deadline_misses += 1;
-                }
-                compute_ns = sent_ns - taken_ns;
-                stats.frames_stepped += 1;
-                stats.max_cycle_time_ns = stats.max_cycle_time_ns.max(compute_ns);
-                last_seq = frame.seq;
-                last_stamp = frame.stamp;
-                let mut tlm = fc.telemetry();
-                tlm.cycle_time_ns = compute_ns;
-                tlm.max_cycle_time_ns = stats.max_cycle_time_ns;
-                tlm.overruns = stats.overruns;
-                tlm.frames_skipped = stats.frames_skipped;
-                tlm.deadline_misses = stats.deadline_misses;
-                tlm.missed_releases = stats.missed_releases;
-                tlm.publish_failures = published.failures;
-                tlm.telemetry_dropped = rec.dropped() + tap.as_ref().map_or(0, |t| t.dropped());
-                if let Some(t) = tap.as_mut() {
-                    t.telemetry(&tlm);
-                }
-                // Lockstep publishes telemetry from the loop; in real time the loop only
-                // queues it (records), never calling a transport it does not need for control.
-                if let (Mode::Lockstep, Some(p)) = (lc.mode, telemetry.as_mut()) {
-                    published.check("telemetry", p.publish(&tlm), &mut log);
-                }
-                rec.push(FswRecord {
-                    telemetry: tlm,
-                    command: cmd,
-                });
-            }
-            None => {
-                if lc.mode == Mode::Realtime {
-                    fc.step_without_frame();
-                }
-                if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
-                    stats.safe_mode_entries += 1;
-                    log.say(format!(
-                        "fsw: plant silent for {frames} frames after t = {:.2} s (seq {last_seq}): entering SAFE MODE",
-                        last_stamp.as_secs_f64()
-                    ));
-                    fc.peer_lost();
-                }
-            }
-        }
-        let state = if watch.is_lost() {
-            NodeState::Safe
-        } else {
-            NodeState::Nominal
-        };
-        let peer = PeerStats {
-            peer_last_seq: last_seq,
-            frames_received: stats.frames_stepped,
-            frames_rejected: rejected_total(&fc.telemetry()),
-            peer_timeouts: watch.timeouts,
-            peer_recoveries: watch.recoveries,
-        };
-        if let Some(h) = health.tick(k, last_stamp, state, peer) {
-            // A refused heartbeat was never on the bus: not recorded either.
-            if published.check("heartbeat", health_pub.publish(&h), &mut log) {
-                health_rec.push(h);
-            }
-            if let Some(t) = tap.as_mut() {
-                t.health(&h);
-            }
-        }
-        let mut overrun = false;
-        let mut next_k = k + 1;
-        if lc.mode == Mode::Realtime {
-            let end_ns = monotonic_ns();
-            let next_release = release_ns + lc.frame_ns;
-            if end_ns > next_release {
-                overrun = true;
-                stats.overruns += 1;
-                // Releases that already passed are skipped (the next cycle starts at once).
-                next_k = k + ((end_ns - release_ns) / lc.frame_ns).max(1);
-            }
-            // A cycle that answered a newer frame than its own (it woke late) has done that
-            // frame's cycle too: the next one waits for the frame after it.
-            if had_frame {
-                next_k = next_k.max(last_seq + 1);
-            }
-            // Every release that gets no cycle of its own is counted, never silent.
-            stats.missed_releases += next_k - k - 1;
-        }
-        if let Some(t) = timing_rec.as_mut() {
-            t.push(FswTiming {
-                seq: last_seq,
-                release_jitter_ns: woke_ns.saturating_sub(release_ns),
-                compute_ns,
-                step_ns,
-                overrun,
-                had_frame,
-                deadline_miss,
-            });
-        }
-        k = next_k;
-    };
-    stats.end_reason = end_reason;
-    stats.peer_timeouts = watch.timeouts;
-    stats.peer_recoveries = watch.recoveries;
-    stats.records_dropped = rec.dropped();
-    let bye = health.tick(k, last_stamp, NodeState::Finished, PeerStats::default());
+/// The last heartbeat (Finished), the stats, the records closed and `fsw_stats.json`.
+pub(crate) fn tear_down<N: BusNode, F: FlightComputer>(
+    mut cycle: FswCycle<'_, N, F>,
+    end_reason: String,
+    out: &Path,
+    clock: &impl Clock,
+) -> Result<FswStats, FswAppError> {
+    cycle.stats.end_reason = end_reason;
+    cycle.stats.peer_timeouts = cycle.watch.timeouts;
+    cycle.stats.peer_recoveries = cycle.watch.recoveries;
+    cycle.stats.records_dropped = cycle.records.rec.dropped();
+    let bye = cycle.health.tick(
+        clock,
+        cycle.k,
+        cycle.last_stamp,
+        NodeState::Finished,
+        PeerStats::default(),
+    );
     if let Some(h) = bye {
-        if published.check("heartbeat", health_pub.publish(&h), &mut log) {
-            health_rec.push(h);
-        }
-        if let Some(t) = tap.as_mut() {
-            t.health(&h);
-        }
+        cycle.send_heartbeat(&h);
     }
-    stats.health_records_dropped = health_rec.dropped();
+    let FswCycle {
+        fc,
+        records,
+        log,
+        mut stats,
+        published,
+        ..
+    } = cycle;
+    stats.health_records_dropped = records.health.dropped();
     stats.ground_records_dropped = fc.ground_records_dropped();
     stats.publish_failures = published.failures;
     log.finish();
-    rec.finish().map_err(|e| format!("fsw: record: {e}"))?;
-    health_rec
-        .finish()
-        .map_err(|e| format!("fsw: health record: {e}"))?;
-    if let Some(t) = timing_rec {
-        t.finish().map_err(|e| format!("fsw: timing record: {e}"))?;
+    let finish = |what: &'static str| move |source| FswAppError::RecordFinish { what, source };
+    records.rec.finish().map_err(finish("flight"))?;
+    records.health.finish().map_err(finish("health"))?;
+    if let Some(t) = records.timing {
+        t.finish().map_err(finish("timing"))?;
     }
-    write_stats(out, FSW_STATS_FILE, &stats).map_err(|e| format!("fsw: {e}"))?;
+    write_stats(out, FSW_STATS_FILE, &stats)?;
     Ok(stats)
-}
-
-fn rejected_total(t: &FswTelemetry) -> u64 {
-    t.rejected_non_finite
-        + t.rejected_out_of_range
-        + t.rejected_duplicate
-        + t.rejected_out_of_order
-        + t.rejected_stale
 }

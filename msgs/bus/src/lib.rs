@@ -9,6 +9,7 @@
 //! bus; waiting strategies (busy-poll, event wait) belong to the caller.
 
 pub mod iox2;
+pub mod mem;
 mod message;
 #[cfg(feature = "ros2")]
 pub mod ros2;

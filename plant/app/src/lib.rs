@@ -14,11 +14,18 @@
 //! Commands that fail [`command_check::check_command`] are rejected and counted by cause.
 
 pub mod command_check;
+pub mod cycle;
+mod error;
+#[cfg(test)]
+mod loop_tests;
 mod run;
+pub mod wait;
 
-pub use run::{run_plant, run_plant_tapped, PlantStats};
+pub use error::PlantAppError;
+pub use run::{run_plant, run_plant_clocked, run_plant_tapped, PlantStats};
 
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
+use zulu_plant::PlantError;
 
 /// What the process needs of a plant model.
 pub trait PlantModel {
@@ -32,6 +39,7 @@ pub trait PlantModel {
     fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
         (self.sensors(), self.truth())
     }
-    /// Integrates one frame with `cmd` applied.
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String>;
+    /// Integrates one frame with `cmd` applied; the model's own error if it cannot (a
+    /// non-finite state, a command it refuses).
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError>;
 }

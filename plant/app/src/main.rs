@@ -7,8 +7,8 @@ use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
-use zulu_plant::{Plant, PlantConfig};
-use zulu_plant_app::{run_plant_tapped, PlantModel, PlantStats};
+use zulu_plant::{Plant, PlantConfig, PlantError};
+use zulu_plant_app::{run_plant_tapped, PlantAppError, PlantModel, PlantStats};
 use zulu_runtime::config::{Mode, ProcessConfig, Transport};
 use zulu_runtime::{
     install_stop_handler, ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side,
@@ -31,14 +31,13 @@ impl PlantModel for SixDof {
     fn sensors_and_truth(&self) -> (SensorFrame, PlantTruth) {
         self.0.sensors_and_truth()
     }
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
-        self.0.step_frame(cmd).map_err(|e| e.to_string())
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
+        self.0.step_frame(cmd)
     }
 }
 
-fn run(args: &ProcArgs) -> Result<(), String> {
-    let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)
-        .map_err(|e| e.to_string())?;
+fn run(args: &ProcArgs) -> Result<(), PlantAppError> {
+    let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)?;
     let lc = LoopConfig::new(&cfg.tables, Role::Plant, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
     if cfg.tables.run.mode == Mode::Lockstep {
@@ -46,20 +45,22 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("plant: warning: {w}"));
         }
     }
-    let vehicle = VehicleData::load_default().map_err(|e| format!("vehicle data: {e}"))?;
-    let plant = Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
+    let vehicle = VehicleData::load_default()?;
+    let plant =
+        Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(PlantAppError::Model)?;
     let mut model = SixDof(plant);
     let stats = match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
-            let prefix = RunPrefix::new(&args.prefix)?;
-            let mut node = Iox2Node::open(&prefix, "plant").map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Plant, None)?;
+            let prefix = RunPrefix::new(&args.prefix).map_err(PlantAppError::RunPrefix)?;
+            let mut node = Iox2Node::open(&prefix, "plant")?;
+            let side =
+                Ros2Side::new(&cfg.tables, Role::Plant, None).map_err(PlantAppError::Ros2Side)?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
         Transport::Ros2 => {
-            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Plant))
-                .map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Plant, Some(&node))?;
+            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Plant))?;
+            let side = Ros2Side::new(&cfg.tables, Role::Plant, Some(&node))
+                .map_err(PlantAppError::Ros2Side)?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
     };
@@ -77,8 +78,8 @@ fn fly<N: BusNode>(
     model: &mut SixDof,
     lc: &LoopConfig,
     args: &ProcArgs,
-) -> Result<PlantStats, String> {
-    side.start()?;
+) -> Result<PlantStats, PlantAppError> {
+    side.start().map_err(PlantAppError::Ros2Side)?;
     let flown = run_plant_tapped(node, model, lc, &args.out, side.tap());
     side.stop();
     flown

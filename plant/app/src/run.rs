@@ -1,35 +1,25 @@
-//! The plant's frame loop, lockstep or real time.
+//! The plant process loop, thin: set up and handshake, then `loop { release; publish; wait
+//! for the answer; step }` with the mode's wait strategy, then teardown. What a frame does is
+//! in [`crate::cycle`], how it waits in [`crate::wait`].
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
-use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeId, NodeState, PlantTruth, SensorFrame};
+use zulu_bus::{BusNode, Subscriber};
+use zulu_msgs::{ActuatorCommand, NodeId, NodeState};
 use zulu_runtime::config::Mode;
-use zulu_runtime::record::RecordSink;
-use zulu_runtime::record_types::{record_path, stem, PlantTiming};
 pub use zulu_runtime::stats::PlantStats;
 use zulu_runtime::stats::{write_stats, PLANT_STATS_FILE};
 use zulu_runtime::{
-    current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
-    poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
-    MonitorTap, PeerEvent, PeerStats, PeerWatch, PACED_ANSWER_SPIN_NS, RT_PEER_NAP_NS,
+    current_nice, handshake, make_realtime, pin_current_thread, stop_requested, Clock, EventLog,
+    HealthReporter, LockstepPace, LoopConfig, MonitorTap, MonotonicClock, PeerWatch,
 };
 
-use crate::command_check::{check_command, Rejection};
-use crate::PlantModel;
+use crate::cycle::{PlantCycle, PlantEndpoints, PlantRecorders};
+use crate::wait::{LockstepWait, PlantWait, RealtimeWait};
+use crate::{PlantAppError, PlantModel};
 
-fn bus(e: BusError) -> String {
-    e.to_string()
-}
-
-struct Endpoints<N: BusNode> {
-    sensors: N::Pub<SensorFrame>,
-    /// `None` on a ROS 2 bus: the ROS 2 side publishes truth there, at its rate.
-    truth: Option<N::Pub<PlantTruth>>,
-    health: N::Pub<Health>,
-    commands: N::Sub<ActuatorCommand>,
-    fsw_health: N::Sub<Health>,
-}
+/// How long the plant waits at the end for the FSW's Finished (ns).
+const FSW_FINISHED_WAIT_NS: u64 = 1_000_000_000;
 
 /// Flies `model` on `node` until the configured end; records into `out`.
 pub fn run_plant<N: BusNode, M: PlantModel>(
@@ -37,7 +27,7 @@ pub fn run_plant<N: BusNode, M: PlantModel>(
     model: &mut M,
     lc: &LoopConfig,
     out: &Path,
-) -> Result<PlantStats, String> {
+) -> Result<PlantStats, PlantAppError> {
     run_plant_tapped(node, model, lc, out, None)
 }
 
@@ -49,10 +39,72 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     model: &mut M,
     lc: &LoopConfig,
     out: &Path,
-    mut tap: Option<&mut MonitorTap>,
-) -> Result<PlantStats, String> {
+    tap: Option<&mut MonitorTap>,
+) -> Result<PlantStats, PlantAppError> {
+    run_plant_clocked(node, model, lc, out, tap, &MonotonicClock)
+}
+
+/// As [`run_plant_tapped`], on `clock` (tests: a [`zulu_runtime::ManualClock`]; `lc`'s
+/// epoch is on that clock's time line).
+pub fn run_plant_clocked<N: BusNode, M: PlantModel, C: Clock>(
+    node: &mut N,
+    model: &mut M,
+    lc: &LoopConfig,
+    out: &Path,
+    tap: Option<&mut MonitorTap>,
+    clock: &C,
+) -> Result<PlantStats, PlantAppError> {
+    let mut cycle = set_up(node, model, lc, out, tap, clock)?;
+    let end_reason = match lc.mode {
+        Mode::Lockstep => {
+            let mut wait =
+                LockstepWait::new(LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max));
+            let r = fly(&mut cycle, &mut wait, clock)?;
+            wait.report(&mut cycle.stats);
+            r
+        }
+        Mode::Realtime => {
+            let mut wait = RealtimeWait;
+            let r = fly(&mut cycle, &mut wait, clock)?;
+            wait.report(&mut cycle.stats);
+            r
+        }
+    };
+    tear_down(cycle, end_reason, out, clock)
+}
+
+/// The loop: release, publish, wait for the answer, step, until the configured end or a
+/// signal; the end reason.
+fn fly<N: BusNode, M: PlantModel>(
+    cycle: &mut PlantCycle<'_, N, M>,
+    wait: &mut impl PlantWait,
+    clock: &impl Clock,
+) -> Result<String, PlantAppError> {
+    loop {
+        let release_ns = wait.release(cycle, clock);
+        // After the release sleep (none unpaced), so a stop during it sends no frame.
+        if stop_requested() {
+            return Ok("stopped by signal".to_string());
+        }
+        let sent = cycle.publish_frame(release_ns, clock)?;
+        let answer: Option<ActuatorCommand> = wait.answer(cycle, &sent, clock)?;
+        if let Some(reason) = cycle.step(&sent, answer, clock)? {
+            return Ok(reason);
+        }
+    }
+}
+
+/// Scheduler set-up, endpoints, the start-up handshake with the FSW, the recorders.
+pub(crate) fn set_up<'a, N: BusNode, M: PlantModel>(
+    node: &mut N,
+    model: &'a mut M,
+    lc: &'a LoopConfig,
+    out: &Path,
+    tap: Option<&'a mut MonitorTap>,
+    clock: &impl Clock,
+) -> Result<PlantCycle<'a, N, M>, PlantAppError> {
     let mut stats = PlantStats::default();
-    let mut log = EventLog::spawn(256).map_err(|e| format!("plant: event log: {e}"))?;
+    let mut log = EventLog::spawn(256).map_err(PlantAppError::EventLog)?;
     pin_current_thread(lc.core, &mut stats.rt);
     if lc.mode == Mode::Realtime {
         // One step below the FSW: the plant is the other half of the hardware loop.
@@ -69,305 +121,84 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
     for w in &stats.rt.warnings {
         log.say(format!("plant: warning: {w}"));
     }
-    let mut ep = Endpoints::<N> {
-        commands: node.subscriber(Topic::ActuatorCommand).map_err(bus)?,
-        fsw_health: node.subscriber(Topic::FswHealth).map_err(bus)?,
-        sensors: node.publisher(Topic::SensorFrame).map_err(bus)?,
-        truth: lc
-            .bus_monitoring
-            .then(|| node.publisher(Topic::PlantTruth))
-            .transpose()
-            .map_err(bus)?,
-        health: node.publisher(Topic::PlantHealth).map_err(bus)?,
-    };
+    let ep = PlantEndpoints::<N>::open(node, lc)?;
     // Start-up handshake: a frame sent before the FSW subscribes would be lost.
-    let deadline = monotonic_ns() + lc.connect_timeout_ns;
-    let connected = handshake(deadline, || {
-        (ep.sensors.subscriber_count() > 0 && ep.commands.publisher_count() > 0).then_some(())
-    });
-    if connected.is_none() {
-        return Err(format!(
-            "plant: the FSW did not connect within {:.1} s",
-            lc.connect_timeout_ns as f64 * 1e-9
-        ));
+    let deadline = clock.now_ns() + lc.connect_timeout_ns;
+    if handshake(clock, deadline, || ep.connected().then_some(())).is_none() {
+        return Err(PlantAppError::NotConnected {
+            timeout_s: lc.connect_timeout_ns as f64 * 1e-9,
+        });
     }
-    let lossless = lc.mode == Mode::Lockstep;
-    let mut truth_rec =
-        RecordSink::<PlantTruth>::spawn(&record_path(out, stem::PLANT_TRUTH), 4096, lossless)
-            .map_err(|e| format!("plant: cannot record into {}: {e}", out.display()))?;
-    // Every other message the plant sends, for flight.mcap (one record file per topic).
-    let mut sensor_rec =
-        RecordSink::<SensorFrame>::spawn(&record_path(out, stem::PLANT_SENSORS), 4096, lossless)
-            .map_err(|e| format!("plant: cannot record sensors: {e}"))?;
-    let mut health_rec =
-        RecordSink::<Health>::spawn(&record_path(out, stem::PLANT_HEALTH), 256, lossless)
-            .map_err(|e| format!("plant: cannot record health: {e}"))?;
-    let mut timing_rec = match lc.mode {
-        Mode::Realtime => Some(
-            RecordSink::<PlantTiming>::spawn(&record_path(out, stem::PLANT_TIMING), 4096, false)
-                .map_err(|e| format!("plant: cannot record timing: {e}"))?,
-        ),
-        Mode::Lockstep => None,
-    };
+    let records = PlantRecorders::spawn(out, lc.mode)?;
+    Ok(PlantCycle {
+        lc,
+        model,
+        ep,
+        records,
+        tap,
+        log,
+        stats,
+        health: HealthReporter::new(NodeId::Plant, lc.health_period_frames),
+        watch: PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, clock.now_ns()),
+        last_cmd: ActuatorCommand::default(),
+        last_accepted: None,
+        last_taken: None,
+        next_progress_s: 0.0,
+        k: 0,
+    })
+}
 
-    let mut health = HealthReporter::new(NodeId::Plant, lc.health_period_frames);
-    let mut watch = PeerWatch::new(lc.watchdog_frame_ns, lc.peer_timeout_frames, monotonic_ns());
-    let mut last_cmd = ActuatorCommand::default();
-    let mut last_accepted: Option<u64> = None;
-    let mut last_taken: Option<ActuatorCommand> = None;
-    let mut next_progress_s = 0.0;
-    let mut pace = LockstepPace::new(lc.frame_ns, lc.lockstep_speedup_max);
-    let mut k: u64 = 0;
-    let end_reason = loop {
-        let release_ns = lc.frame_release_ns(k);
-        if lc.mode == Mode::Realtime {
-            sleep_until_ns(release_ns, stop_requested);
-        } else if let Some(p) = pace.as_mut() {
-            sleep_until_ns(p.release_ns(monotonic_ns()), stop_requested);
-        }
-        // After the release sleep (none unpaced), so a stop during it sends no frame.
-        if stop_requested() {
-            break "stopped by signal".to_string();
-        }
-        let (frame, truth) = model.sensors_and_truth();
-        ep.sensors.publish(&frame).map_err(bus)?;
-        let published_ns = monotonic_ns();
-        if let Some(p) = ep.truth.as_mut() {
-            p.publish(&truth).map_err(bus)?;
-        }
-        sensor_rec.push(frame);
-        truth_rec.push(truth);
-        if let Some(t) = tap.as_mut() {
-            t.sensor_frame(&frame);
-            t.truth(&truth);
-        }
-        // Drain the FSW's heartbeats (they carry nothing the plant acts on in flight) while
-        // the FSW computes its answer, not between the answer and the next frame.
-        while let Ok(Some(_)) = ep.fsw_health.try_recv() {}
-        if frame.stamp.as_secs_f64() >= next_progress_s {
-            let phase = FlightPhase::from_u8(last_cmd.phase)
-                .map(|p| p.name())
-                .unwrap_or("?");
-            log.say(format!(
-                "zulu: t = {:7.2} s  alt = {:9.0} ft  speed = {:7.0} ft/s  phase = {phase}",
-                frame.stamp.as_secs_f64(),
-                truth.alt_ft,
-                truth.vel_inertial_ft_s
-            ));
-            next_progress_s += lc.progress_period_s;
-        }
-
-        // Wait for the answer to frame k.
-        let bus_err = std::cell::RefCell::new(None::<String>);
-        let mut take = |stats: &mut PlantStats| -> Option<ActuatorCommand> {
-            loop {
-                let cmd = match ep.commands.try_recv() {
-                    Ok(Some(c)) => c,
-                    Ok(None) => return None,
-                    Err(e) => {
-                        *bus_err.borrow_mut() = Some(e.to_string());
-                        return None;
-                    }
-                };
-                // Lockstep: the FSW's answer to a frame the watchdog offered again (in real
-                // time the FSW never answers twice: a repeat there is a rejected duplicate).
-                if lc.mode == Mode::Lockstep && last_taken == Some(cmd) {
-                    stats.answers_repeated += 1;
-                    continue;
-                }
-                match check_command(&cmd, frame.seq, frame.stamp, last_accepted) {
-                    Ok(()) => return Some(cmd),
-                    Err(Rejection::OutOfOrder)
-                        if lc.mode == Mode::Realtime && cmd.seq < frame.seq =>
-                    {
-                        stats.late_commands += 1
-                    }
-                    Err(r) => r.count_in(&mut stats.rejected),
-                }
-            }
-        };
-        let answer = match lc.mode {
-            Mode::Lockstep => loop {
-                let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) =
-                    poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || take(&mut stats))
-                {
-                    break Some(c);
-                }
-                if stop_requested() || bus_err.borrow().is_some() {
-                    break None;
-                }
-                if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
-                    log.say(format!(
-                        "plant: FSW silent for {frames} frames at t = {:.2} s: holding the last command",
-                        frame.stamp.as_secs_f64()
-                    ));
-                }
-                if watch.is_lost() {
-                    // Lockstep never integrates a frame without its answer (that would make
-                    // the flight depend on wall-clock stalls): it says the FSW is lost and
-                    // offers frame k again, so a restarted FSW, which never saw it, picks up.
-                    ep.sensors.publish(&frame).map_err(bus)?;
-                    sensor_rec.push(frame);
-                }
-            },
-            Mode::Realtime => {
-                // The FSW is already waiting on this frame: poll for its answer right away
-                // (spin, then naps), up to the time the command is due.
-                let spin_until = published_ns + lc.poll_spin_ns;
-                let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
-                    take(&mut stats)
-                });
-                if got.is_none() {
-                    if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
-                        log.say(format!(
-                            "plant: FSW silent for {frames} frames at t = {:.2} s: holding the last command",
-                            frame.stamp.as_secs_f64()
-                        ));
-                    }
-                }
-                got
-            }
-        };
-        if let Some(e) = bus_err.take() {
-            return Err(format!("plant: {e}"));
-        }
-        let received_ns = monotonic_ns();
-        if answer.is_some() && watch.heard(received_ns) == Some(PeerEvent::Recovered) {
-            log.say(format!(
-                "plant: FSW back at t = {:.2} s",
-                frame.stamp.as_secs_f64()
-            ));
-        }
-        // Real time: an answer first seen after its due time (the plant itself looked late,
-        // descheduled) is too late for this frame all the same: held and counted, as a miss
-        // and as a late command, so a miss never depends on when the plant got to look.
-        let answer = match answer {
-            Some(_) if lc.mode == Mode::Realtime && received_ns > lc.command_due_ns(k) => {
-                stats.late_commands += 1;
-                None
-            }
-            a => a,
-        };
-        let cmd = match answer {
-            Some(c) => {
-                last_accepted = Some(c.seq);
-                last_taken = Some(c);
-                last_cmd = c;
-                stats.commands_accepted += 1;
-                c
-            }
-            None if stop_requested() => break "stopped by signal".to_string(),
-            None => {
-                stats.held_frames += 1;
-                if lc.mode == Mode::Realtime {
-                    stats.deadline_misses += 1;
-                }
-                last_cmd
-            }
-        };
-        if let Some(t) = timing_rec.as_mut() {
-            t.push(PlantTiming {
-                seq: frame.seq,
-                publish_late_ns: published_ns.saturating_sub(release_ns),
-                sensor_to_command_ns: if answer.is_some() {
-                    (received_ns - published_ns) as i64
-                } else {
-                    -1
-                },
-                deadline_miss: answer.is_none(),
-            });
-        }
-        let state = if watch.is_lost() {
-            NodeState::PeerLost
-        } else {
-            NodeState::Nominal
-        };
-        let peer = PeerStats {
-            peer_last_seq: last_accepted.unwrap_or(0),
-            frames_received: stats.commands_accepted,
-            frames_rejected: stats.rejected.total(),
-            peer_timeouts: watch.timeouts,
-            peer_recoveries: watch.recoveries,
-        };
-        if let Some(h) = health.tick(k, frame.stamp, state, peer) {
-            ep.health.publish(&h).map_err(bus)?;
-            health_rec.push(h);
-            if let Some(t) = tap.as_mut() {
-                t.health(&h);
-            }
-        }
-
-        model
-            .step_frame(&cmd)
-            .map_err(|e| format!("plant: frame {k}: {e}"))?;
-        stats.frames += 1;
-        k += 1;
-        if cmd.cutoff && stats.insertion_time_s.is_none() {
-            stats.insertion_time_s = Some(frame.stamp.as_secs_f64());
-        }
-        let t = model.time_s();
-        if t >= lc.duration_s - 1e-9 {
-            break format!("duration {:.2} s reached", lc.duration_s);
-        }
-        if let Some(t_ins) = stats.insertion_time_s {
-            if t >= t_ins + lc.coast_after_insertion_s - 1e-9 {
-                break format!("orbit insertion at {t_ins:.2} s");
-            }
-        }
-    };
-    stats.end_time_s = model.time_s();
+/// Tells the FSW the flight is over (and gives it a moment to read it), the stats, the
+/// records closed and `plant_stats.json`.
+pub(crate) fn tear_down<N: BusNode, M: PlantModel>(
+    mut cycle: PlantCycle<'_, N, M>,
+    end_reason: String,
+    out: &Path,
+    clock: &impl Clock,
+) -> Result<PlantStats, PlantAppError> {
+    let stats = &mut cycle.stats;
+    stats.end_time_s = cycle.model.time_s();
     stats.end_reason = end_reason;
     stats.rejected_total = stats.rejected.total();
-    stats.peer_timeouts = watch.timeouts;
-    stats.peer_recoveries = watch.recoveries;
-    if let Some(p) = &pace {
-        stats.pace_period_ns = p.period_ns();
-        stats.pace_reanchors = p.reanchors;
-    }
-    stats.truth_records_dropped = truth_rec.dropped();
-    stats.sensor_records_dropped = sensor_rec.dropped();
-    stats.monitor_dropped = tap.as_ref().map_or(0, |t| t.dropped());
+    stats.peer_timeouts = cycle.watch.timeouts;
+    stats.peer_recoveries = cycle.watch.recoveries;
+    stats.truth_records_dropped = cycle.records.truth.dropped();
+    stats.sensor_records_dropped = cycle.records.sensors.dropped();
+    stats.monitor_dropped = cycle.tap.as_ref().map_or(0, |t| t.dropped());
 
-    // Tell the FSW the flight is over and give it a moment to read it. A state change, so
-    // the reporter always sends it, numbered and stamped after the last heartbeat.
-    let peer = PeerStats {
-        peer_last_seq: last_accepted.unwrap_or(0),
-        frames_received: stats.commands_accepted,
-        frames_rejected: stats.rejected_total,
-        peer_timeouts: watch.timeouts,
-        peer_recoveries: watch.recoveries,
-    };
-    let finished = health.tick(k, model.truth().stamp, NodeState::Finished, peer);
-    if let Some(h) = finished {
-        ep.health.publish(&h).map_err(bus)?;
-        health_rec.push(h);
-        if let Some(t) = tap.as_mut() {
-            t.health(&h);
-        }
+    // A state change, so the reporter always sends it, numbered and stamped after the last
+    // heartbeat.
+    let peer = cycle.peer_stats(cycle.stats.rejected_total);
+    let stamp = cycle.model.truth().stamp;
+    if let Some(h) = cycle
+        .health
+        .tick(clock, cycle.k, stamp, NodeState::Finished, peer)
+    {
+        cycle.send_heartbeat(&h)?;
     }
-    stats.health_records_dropped = health_rec.dropped();
-    let deadline = monotonic_ns() + 1_000_000_000;
-    let _ = handshake(deadline, || match ep.fsw_health.try_recv() {
+    let PlantCycle {
+        mut ep,
+        records,
+        log,
+        mut stats,
+        ..
+    } = cycle;
+    stats.health_records_dropped = records.health.dropped();
+    let deadline = clock.now_ns() + FSW_FINISHED_WAIT_NS;
+    let _ = handshake(clock, deadline, || match ep.fsw_health.try_recv() {
         Ok(Some(h)) if h.state == NodeState::Finished as u8 => Some(()),
         Ok(_) => None,
         Err(_) => Some(()),
     });
 
     log.finish();
-    truth_rec
-        .finish()
-        .map_err(|e| format!("plant: truth record: {e}"))?;
-    sensor_rec
-        .finish()
-        .map_err(|e| format!("plant: sensor record: {e}"))?;
-    health_rec
-        .finish()
-        .map_err(|e| format!("plant: health record: {e}"))?;
-    if let Some(t) = timing_rec {
-        t.finish()
-            .map_err(|e| format!("plant: timing record: {e}"))?;
+    let finish = |what: &'static str| move |source| PlantAppError::RecordFinish { what, source };
+    records.truth.finish().map_err(finish("truth"))?;
+    records.sensors.finish().map_err(finish("sensor"))?;
+    records.health.finish().map_err(finish("health"))?;
+    if let Some(t) = records.timing {
+        t.finish().map_err(finish("timing"))?;
     }
-    write_stats(out, PLANT_STATS_FILE, &stats).map_err(|e| format!("plant: {e}"))?;
+    write_stats(out, PLANT_STATS_FILE, &stats)?;
     Ok(stats)
 }

@@ -16,7 +16,11 @@ fn dir(name: &str) -> std::path::PathBuf {
 fn a_bad_config_is_refused_naming_file_and_key() {
     let d = dir("bad");
     let cfg = d.join("config.toml");
-    std::fs::write(&cfg, "[process]\nframe_rate_hz = 100.0\n[plant]\nsubstep_s = 1.0\n").unwrap();
+    std::fs::write(
+        &cfg,
+        "[process]\nframe_rate_hz = 100.0\n[plant]\nsubstep_s = 1.0\n",
+    )
+    .unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_plant"))
         .arg("--config")
         .arg(&cfg)

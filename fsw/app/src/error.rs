@@ -1,0 +1,67 @@
+//! The `fsw` process's errors: each carries its source, up to `main`.
+
+use std::io;
+use std::path::PathBuf;
+
+use zulu_bus::BusError;
+use zulu_fsw::FswError;
+use zulu_runtime::config::ConfigError;
+use zulu_runtime::stats::StatsError;
+
+/// Why the `fsw` process (set-up, loop or teardown) failed.
+#[derive(Debug, thiserror::Error)]
+pub enum FswAppError {
+    /// Opening an endpoint, a lockstep command the bus refused, a receive that failed.
+    #[error("fsw: {0}")]
+    Bus(#[from] BusError),
+    #[error("fsw: the plant did not connect within {timeout_s:.1} s")]
+    NotConnected { timeout_s: f64 },
+    #[error("fsw: event log: {0}")]
+    EventLog(#[source] io::Error),
+    #[error("fsw: cannot record {what} into {}: {source}", dir.display())]
+    RecordOpen {
+        what: &'static str,
+        dir: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    #[error("fsw: {what} record: {source}")]
+    RecordFinish {
+        what: &'static str,
+        #[source]
+        source: io::Error,
+    },
+    #[error("fsw: {0}")]
+    Stats(#[from] StatsError),
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The FSW cycles once per bus frame: its process file must say one rate twice.
+    #[error(
+        "{}: fsw.rate_hz = {fsw_rate_hz} but process.frame_rate_hz = {frame_rate_hz}: the FSW cycles once per frame",
+        file.display()
+    )]
+    RateMismatch {
+        file: PathBuf,
+        fsw_rate_hz: u32,
+        frame_rate_hz: f64,
+    },
+    #[error("FSW parameters: {0}")]
+    Params(#[source] FswError),
+    #[error("flight software: {0}")]
+    FlightSoftware(#[source] FswError),
+    #[error("ground-command log or record: {0}")]
+    GroundOpen(#[source] io::Error),
+    #[error("fsw: ground-command record: {0}")]
+    GroundRecord(#[source] io::Error),
+    /// The ROS 2 side (zulu_runtime::Ros2Side) reports its failures as text.
+    #[error("{0}")]
+    Ros2Side(String),
+    /// The run's iceoryx2 prefix (zulu_bus::iox2::RunPrefix) reports its failures as text.
+    #[error("{0}")]
+    RunPrefix(String),
+    /// A test key asks for a fault this build cannot inject: refused, never ignored.
+    #[error(
+        "fsw: timing.inject_stall_* is set but this fsw was built without the `fault-injection` feature (the flight build)"
+    )]
+    FaultInjectionNotBuilt,
+}
