@@ -9,7 +9,7 @@ use zulu_fsw_app::{run_fsw, FlightComputer};
 use zulu_harness::config::Mode;
 use zulu_harness::table::Table;
 use zulu_msgs::{ActuatorCommand, FswTelemetry, PlantTruth, SensorFrame, Time};
-use zulu_plant_app::{run_plant, PlantModel};
+use zulu_plant_app::{run_plant, PlantError, PlantModel};
 use zulu_runtime::LoopConfig;
 
 /// A point mass that climbs with the commanded pitch gimbal (a deterministic stand-in).
@@ -43,7 +43,7 @@ impl PlantModel for ToyPlant {
             ..Default::default()
         }
     }
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
         self.vel_ft_s += (30.0 - 100.0 * cmd.gimbal_pitch_cmd_rad[0]) * self.dt;
         self.alt_ft += self.vel_ft_s * self.dt;
         self.k += 1;
@@ -384,7 +384,7 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
         fn truth(&self) -> PlantTruth {
             self.toy.truth()
         }
-        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
             if self.toy.k == 50 {
                 let last = self.toy.sensors();
                 let mut nan = last;
@@ -534,11 +534,17 @@ fn a_command_the_step_refuses_is_counted_and_held_not_fatal() {
             self.toy.truth()
         }
         // No limits of its own at the check (`refuses` keeps its default)...
-        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
             // ...yet the step refuses the answers to frames 30 and 31.
             if (30..=31).contains(&cmd.seq) {
                 self.refused.push(cmd.seq);
-                return Err(format!("frame {} refused", cmd.seq));
+                return Err(PlantError::CommandOutOfRange {
+                    field: "seq",
+                    index: 0,
+                    value: cmd.seq as f64,
+                    min: 0.0,
+                    max: 29.0,
+                });
             }
             self.toy.step_frame(cmd)
         }

@@ -16,11 +16,20 @@
 //! A frame is never integrated below ground: the flight ends there, named.
 
 pub mod command_check;
+pub mod cycle;
+mod error;
+#[cfg(test)]
+mod loop_tests;
 mod run;
+pub mod wait;
 
-pub use run::{run_plant, run_plant_tapped, PlantStats};
+pub use error::PlantAppError;
+pub use run::{run_plant, run_plant_clocked, run_plant_tapped, PlantStats};
 
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
+/// The model's error ([`PlantModel::step_frame`]), re-exported for models outside the plant
+/// crates.
+pub use zulu_plant::PlantError;
 
 /// What the process needs of a plant model.
 pub trait PlantModel {
@@ -45,7 +54,7 @@ pub trait PlantModel {
     /// Integrates one frame with `cmd` applied. An `Err` leaves the model as it was: the
     /// process counts it (`PlantStats::step_refusals`) and integrates the frame with the
     /// last command the model took instead.
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String>;
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError>;
 }
 
 /// The 6-DOF library (`zulu_plant::Plant`) as the process's plant model: its own command
@@ -67,14 +76,13 @@ impl PlantModel for SixDof {
         self.0.sensors_and_truth()
     }
     fn refuses(&self, cmd: &ActuatorCommand) -> Option<command_check::Rejection> {
-        use zulu_plant::PlantError;
         match self.0.check_command(cmd) {
             Ok(()) => None,
             Err(PlantError::NonFiniteCommand { .. }) => Some(command_check::Rejection::NonFinite),
             Err(_) => Some(command_check::Rejection::OutOfRange),
         }
     }
-    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
-        self.0.step_frame(cmd).map_err(|e| e.to_string())
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), PlantError> {
+        self.0.step_frame(cmd)
     }
 }
