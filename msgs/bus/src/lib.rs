@@ -10,6 +10,7 @@
 
 mod inbound;
 pub mod iox2;
+pub mod mem;
 mod message;
 #[cfg(feature = "ros2")]
 pub mod ros2;

@@ -6,13 +6,12 @@ use zulu_bus::iox2::{Iox2Node, RunPrefix};
 use zulu_bus::ros2::Ros2Node;
 use zulu_bus::BusNode;
 use zulu_plant::{Plant, PlantConfig};
-use zulu_plant_app::{run_plant_tapped, PlantStats, SixDof};
+use zulu_plant_app::{run_plant_tapped, PlantAppError, PlantStats, SixDof};
 use zulu_runtime::config::{Mode, ProcessConfig, Transport};
 use zulu_runtime::{ros2_node_config, set_lockstep_nice, LoopConfig, ProcArgs, Role, Ros2Side};
 
-fn run(args: &ProcArgs) -> Result<(), String> {
-    let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)
-        .map_err(|e| e.to_string())?;
+fn run(args: &ProcArgs) -> Result<(), PlantAppError> {
+    let cfg = ProcessConfig::<PlantConfig>::load(&args.config, "plant", PlantConfig::validate)?;
     let lc = LoopConfig::new(&cfg.tables, Role::Plant, args.epoch_ns);
     // Before any thread starts (they inherit it): loading, the bus, the recorders.
     if cfg.tables.run.mode == Mode::Lockstep {
@@ -20,20 +19,22 @@ fn run(args: &ProcArgs) -> Result<(), String> {
             zulu_runtime::say(&format!("plant: warning: {w}"));
         }
     }
-    let vehicle = cfg.own.vehicle_data().map_err(|e| e.to_string())?;
-    let plant = Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(|e| e.to_string())?;
+    let vehicle = cfg.own.vehicle_data().map_err(PlantAppError::VehicleData)?;
+    let plant =
+        Plant::new(vehicle, cfg.own.clone(), lc.frame_dt_s).map_err(PlantAppError::Model)?;
     let mut model = SixDof(plant);
     let stats = match cfg.tables.run.transport {
         Transport::Iceoryx2 => {
-            let prefix = RunPrefix::new(&args.prefix)?;
-            let mut node = Iox2Node::open(&prefix, "plant").map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Plant, None)?;
+            let prefix = RunPrefix::new(&args.prefix).map_err(PlantAppError::RunPrefix)?;
+            let mut node = Iox2Node::open(&prefix, "plant")?;
+            let side =
+                Ros2Side::new(&cfg.tables, Role::Plant, None).map_err(PlantAppError::Ros2Side)?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
         Transport::Ros2 => {
-            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Plant))
-                .map_err(|e| e.to_string())?;
-            let side = Ros2Side::new(&cfg.tables, Role::Plant, Some(&node))?;
+            let mut node = Ros2Node::open(ros2_node_config(&cfg.tables, Role::Plant))?;
+            let side = Ros2Side::new(&cfg.tables, Role::Plant, Some(&node))
+                .map_err(PlantAppError::Ros2Side)?;
             fly(&mut node, side, &mut model, &lc, args)?
         }
     };
@@ -51,8 +52,8 @@ fn fly<N: BusNode>(
     model: &mut SixDof,
     lc: &LoopConfig,
     args: &ProcArgs,
-) -> Result<PlantStats, String> {
-    side.start()?;
+) -> Result<PlantStats, PlantAppError> {
+    side.start().map_err(PlantAppError::Ros2Side)?;
     let flown = run_plant_tapped(node, model, lc, &args.out, side.tap());
     let side_stats = side.stop();
     let mut stats = flown?;
@@ -64,8 +65,7 @@ fn fly<N: BusNode>(
         zulu_runtime::stats::PLANT_STATS_FILE,
         side_stats.as_ref(),
         |s: &mut PlantStats, c| s.side = c,
-    )
-    .map_err(|e| format!("plant: {e}"))?;
+    )?;
     Ok(stats)
 }
 
