@@ -9,13 +9,26 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::mpsc;
+use std::sync::{mpsc, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use std::time::{Duration, Instant};
 
 mod common;
 use common::{config, zulu};
 
 use zulu_bus::iox2::ROOT_DIR;
+
+/// Every launcher start removes the shared memory of runs whose processes are dead, so a test
+/// that looks at what a killed run left must not overlap another test's run: it takes this
+/// lock exclusively, every other test shared.
+static RUNS: RwLock<()> = RwLock::new(());
+
+fn shared_runs() -> RwLockReadGuard<'static, ()> {
+    RUNS.read().unwrap_or_else(|p| p.into_inner())
+}
+
+fn exclusive_runs() -> RwLockWriteGuard<'static, ()> {
+    RUNS.write().unwrap_or_else(|p| p.into_inner())
+}
 
 fn out_dir(name: &str) -> PathBuf {
     common::out_dir("records", name)
@@ -179,6 +192,7 @@ fn shm_files(p: &str) -> Vec<PathBuf> {
 /// mounting is not permitted.
 #[test]
 fn a_full_disk_ends_the_flight_with_its_cause_and_never_hangs() {
+    let _runs = shared_runs();
     let mnt = out_dir("tmpfs");
     std::fs::create_dir_all(&mnt).unwrap();
     let mounted = Command::new("mount")
@@ -238,6 +252,7 @@ fn a_full_disk_ends_the_flight_with_its_cause_and_never_hangs() {
 /// (the FSW's last frame), not the end of the truncated records.
 #[test]
 fn a_killed_plant_loses_at_most_a_flush_period_and_the_failure_time_is_true() {
+    let _runs = shared_runs();
     let out = out_dir("kill_plant");
     let mut f = Flight::start(
         "nominal_iox2.toml",
@@ -280,6 +295,7 @@ fn a_killed_plant_loses_at_most_a_flush_period_and_the_failure_time_is_true() {
 /// what the dead run left (its prefix lock, any iceoryx2 files).
 #[test]
 fn children_die_with_a_killed_launcher_and_the_next_run_cleans_up() {
+    let _runs = shared_runs();
     let out = out_dir("kill_zulu");
     let mut f = Flight::start(
         "nominal_iox2.toml",
@@ -339,6 +355,7 @@ fn children_die_with_a_killed_launcher_and_the_next_run_cleans_up() {
 /// iceoryx2 shared memory they leave is removed by the next run.
 #[test]
 fn the_shared_memory_of_a_run_killed_outright_is_removed_by_the_next_run() {
+    let _runs = exclusive_runs();
     let out = out_dir("kill_all");
     let mut f = Flight::start(
         "nominal_iox2.toml",
@@ -414,6 +431,7 @@ fn leftovers(pid_prefix: &str) -> Vec<PathBuf> {
 /// once it has ended both are free again.
 #[test]
 fn a_second_run_into_a_busy_out_or_prefix_is_refused_at_once() {
+    let _runs = shared_runs();
     let (a, b) = (out_dir("lock_a"), out_dir("lock_b"));
     let prefix = format!("zulu-locktest-{}", std::process::id());
     let prefix_set = format!("run.prefix={prefix}");
@@ -473,6 +491,7 @@ fn a_second_run_into_a_busy_out_or_prefix_is_refused_at_once() {
 /// fly, at once, saying why.
 #[test]
 fn a_process_started_after_its_launcher_died_refuses_to_fly() {
+    let _runs = shared_runs();
     let out = out_dir("orphan");
     std::fs::create_dir_all(&out).unwrap();
     for bin in ["plant", "fsw"] {
