@@ -291,6 +291,7 @@ impl FlightSoftware {
                     GroundRejection::OutOfRange => t.ground_rejected_out_of_range += 1,
                     GroundRejection::Duplicate => t.ground_rejected_duplicate += 1,
                     GroundRejection::OutOfOrder => t.ground_rejected_out_of_order += 1,
+                    GroundRejection::SeqJump => t.ground_rejected_seq_jump += 1,
                     GroundRejection::Stale => t.ground_rejected_stale += 1,
                 }
                 return Err(why);

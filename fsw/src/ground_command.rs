@@ -8,6 +8,16 @@ use zulu_msgs::{GroundCommand, GroundCommandCode, Time};
 /// allows for the planned maneuver (`[fsw] heading_change_deg`).
 pub const HEADING_CHANGE_MAX_DEG: f64 = 10.0;
 
+/// Largest step ahead of the last accepted ground `seq` a command may take (the first
+/// command counts from 0: its `seq` is at most this). The ground station is a foreign node by
+/// design, unauthenticated without DDS Security, so its `seq` is bounded: a command numbered
+/// 2^64-1, or any far jump, would otherwise be accepted and leave the real station no `seq`
+/// above it (every later command of it refused as out of order: locked out). Within the
+/// window the station can always continue at the FSW's `ground_last_seq` (telemetry) + 1.
+/// 256: a station numbers its commands 1, 2, ...; gaps come only from commands lost or
+/// refused in between, and the FSW's inbox holds 64 (`GROUND_QUEUE_CAPACITY`).
+pub const GROUND_SEQ_WINDOW: u64 = 256;
+
 /// What an accepted ground command does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GroundAction {
@@ -32,6 +42,9 @@ pub enum GroundRejection {
     Duplicate,
     /// `seq` below the last accepted one.
     OutOfOrder,
+    /// `seq` more than [`GROUND_SEQ_WINDOW`] ahead of the last accepted one (of 0, for the
+    /// first command).
+    SeqJump,
     /// The stamp is more than the allowed age away from the FSW's time (either way), or the
     /// FSW has no time yet (no sensor frame accepted).
     Stale,
@@ -48,8 +61,9 @@ pub struct GroundContext {
     pub max_age_s: f64,
 }
 
-/// Checks `cmd`: values first (non-finite, code, range), then its sequence number, then its
-/// age, so a retransmitted command is a duplicate however old it is.
+/// Checks `cmd`: values first (non-finite, code, range), then its sequence number (repeated,
+/// backwards, or beyond [`GROUND_SEQ_WINDOW`] ahead), then its age, so a retransmitted command
+/// is a duplicate however old it is.
 ///
 /// ```
 /// use zulu_fsw::ground_command::{check_ground_command, GroundAction, GroundContext};
@@ -75,7 +89,12 @@ pub fn check_ground_command(
     match ctx.last_seq {
         Some(last) if cmd.seq == last => return Err(GroundRejection::Duplicate),
         Some(last) if cmd.seq < last => return Err(GroundRejection::OutOfOrder),
-        _ => {}
+        // Above the last accepted one (or any, for the first): no overflow either way.
+        last => {
+            if cmd.seq - last.unwrap_or(0) > GROUND_SEQ_WINDOW {
+                return Err(GroundRejection::SeqJump);
+            }
+        }
     }
     let Some(now) = ctx.now else {
         return Err(GroundRejection::Stale);
@@ -134,12 +153,14 @@ mod tests {
                 change_rad: -3f64.to_radians()
             })
         );
-        // The first command may take any seq, 0 included.
-        assert!(check_ground_command(
-            &cmd(0, 20.0, GroundCommandCode::SafeModeExit),
-            &ctx(None, 20.0)
-        )
-        .is_ok());
+        // The first command may take any seq from 0 to the window.
+        for seq in [0, 1, GROUND_SEQ_WINDOW] {
+            assert!(check_ground_command(
+                &cmd(seq, 20.0, GroundCommandCode::SafeModeExit),
+                &ctx(None, 20.0)
+            )
+            .is_ok());
+        }
     }
 
     #[test]
@@ -221,6 +242,39 @@ mod tests {
         );
     }
 
+    /// The sequence window, at its edges and far beyond: a command that jumps is refused and
+    /// changes nothing, so the next in-window command (the real station's) is still taken.
+    #[test]
+    fn seq_beyond_the_window_ahead_is_refused_and_the_station_keeps_going() {
+        let w = GROUND_SEQ_WINDOW;
+        for (last, seq, ok) in [
+            (None, w, true),
+            (None, w + 1, false),
+            (None, u64::MAX, false),
+            (Some(0), w, true),
+            (Some(10), 10 + w, true),
+            (Some(10), 11 + w, false),
+            (Some(10), u64::MAX, false),
+            (Some(10), 10 + (1 << 40), false),
+            (Some(u64::MAX - 1), u64::MAX, true),
+            (Some(u64::MAX - w - 2), u64::MAX, false),
+        ] {
+            let got = check_ground_command(
+                &cmd(seq, 20.0, GroundCommandCode::SafeModeEnter),
+                &ctx(last, 20.0),
+            );
+            if ok {
+                assert!(got.is_ok(), "last {last:?} seq {seq}: {got:?}");
+            } else {
+                assert_eq!(
+                    got,
+                    Err(GroundRejection::SeqJump),
+                    "last {last:?} seq {seq}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn values_are_checked_before_the_sequence_and_the_sequence_before_the_age() {
         let c = ctx(Some(10), 100.0);
@@ -238,6 +292,11 @@ mod tests {
         assert_eq!(
             check_ground_command(&cmd(10, 1.0, GroundCommandCode::SafeModeEnter), &c),
             Err(GroundRejection::Duplicate)
+        );
+        // A far jump is a jump however stale it is too.
+        assert_eq!(
+            check_ground_command(&cmd(u64::MAX, 1.0, GroundCommandCode::SafeModeEnter), &c),
+            Err(GroundRejection::SeqJump)
         );
     }
 }

@@ -190,6 +190,49 @@ fn every_rejection_is_counted_and_changes_nothing() {
     }
 }
 
+/// A forged command numbered 2^64-1 (or any far jump, before or after the station's first)
+/// is refused and counted without moving the last seq, so the real station's next command is
+/// accepted; a jump of exactly the window is still taken.
+#[test]
+fn a_far_seq_jump_is_refused_and_cannot_lock_the_ground_station_out() {
+    use zulu_fsw::ground_command::GROUND_SEQ_WINDOW;
+    let mut fsw = flown_to(1000);
+    let t = 9.99;
+    for seq in [u64::MAX, GROUND_SEQ_WINDOW + 1, 1 << 40] {
+        assert_eq!(
+            fsw.apply_ground_command(&command(seq, t, GroundCommandCode::SafeModeEnter)),
+            Err(GroundRejection::SeqJump),
+            "first command, seq {seq}"
+        );
+    }
+    assert!(fsw
+        .apply_ground_command(&command(1, t, GroundCommandCode::HeadingChange))
+        .is_ok());
+    for seq in [u64::MAX, 1 + GROUND_SEQ_WINDOW + 1, u64::MAX / 2] {
+        assert_eq!(
+            fsw.apply_ground_command(&command(seq, t, GroundCommandCode::SafeModeEnter)),
+            Err(GroundRejection::SeqJump),
+            "after seq 1, seq {seq}"
+        );
+    }
+    let tm = fsw.telemetry();
+    assert_eq!((tm.ground_rejected_seq_jump, tm.ground_last_seq), (6, 1));
+    assert!(!tm.safe_mode, "no jump was applied");
+    assert_eq!(
+        fsw.apply_ground_command(&command(2, t, GroundCommandCode::SafeModeEnter)),
+        Ok(GroundAction::EnterSafeMode),
+        "the station's next command"
+    );
+    assert!(fsw
+        .apply_ground_command(&command(
+            2 + GROUND_SEQ_WINDOW,
+            t,
+            GroundCommandCode::SafeModeExit
+        ))
+        .is_ok());
+    assert_eq!(fsw.telemetry().ground_last_seq, 2 + GROUND_SEQ_WINDOW);
+}
+
 #[test]
 fn before_the_first_frame_there_is_no_time_to_check_a_command_against() {
     let mut fsw = fsw();
@@ -247,7 +290,8 @@ fn random_ground_commands_never_panic_nor_command_out_of_limits() {
         if next() % 8 == 0 {
             let r = next();
             let cmd = GroundCommand {
-                seq: if r % 3 == 0 { r >> 40 } else { k / 3 },
+                // Mostly a station's numbering (repeats, small steps), sometimes a far jump.
+                seq: if r % 3 == 0 { r >> 40 } else { outcomes / 2 },
                 stamp: Time {
                     sec: ((next() % 400) as i32) - 50,
                     nanosec: (next() % 1_100_000_000) as u32,
@@ -272,10 +316,11 @@ fn random_ground_commands_never_panic_nor_command_out_of_limits() {
         + tm.ground_rejected_out_of_range
         + tm.ground_rejected_duplicate
         + tm.ground_rejected_out_of_order
+        + tm.ground_rejected_seq_jump
         + tm.ground_rejected_stale;
     assert_eq!(counted, outcomes, "every command is counted exactly once");
     assert!(
-        tm.ground_accepted > 0 && tm.ground_rejected_stale > 0,
+        tm.ground_accepted > 0 && tm.ground_rejected_stale > 0 && tm.ground_rejected_seq_jump > 0,
         "{tm:?}"
     );
 }

@@ -82,6 +82,9 @@ uint64 ground_rejected_out_of_range
 uint64 ground_rejected_duplicate
 # Ground commands rejected because seq was below the last accepted one.
 uint64 ground_rejected_out_of_order
+# Ground commands rejected because seq jumped more than the window (256) ahead of the last
+# accepted one (of 0, before the first).
+uint64 ground_rejected_seq_jump
 # Ground commands rejected because their stamp was too far from the FSW's time.
 uint64 ground_rejected_stale
 # True while a ground command holds safe mode (until the ground releases it).

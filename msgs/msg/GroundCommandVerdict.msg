@@ -4,7 +4,8 @@
 # Mirrors zulu_msgs::GroundCommandVerdict (msgs/src/ground_command_verdict.rs) field by field;
 # msgs/tests checks it.
 
-# Verdict codes of `code` (zulu_msgs::GroundVerdictCode), in the FSW's validation order.
+# Verdict codes of `code` (zulu_msgs::GroundVerdictCode), in the FSW's validation order
+# (SEQ_JUMP, added last, is checked with the sequence, before the age).
 # Valid: applied at the frame boundary.
 uint8 VERDICT_ACCEPTED=0
 # heading_change_rad is NaN or infinite.
@@ -19,6 +20,9 @@ uint8 VERDICT_DUPLICATE=4
 uint8 VERDICT_OUT_OF_ORDER=5
 # The stamp is more than [fsw] ground_command_max_age_s from the FSW's time, or the FSW has no time yet.
 uint8 VERDICT_STALE=6
+# seq more than the window (256) ahead of the last accepted one (of 0, before the first);
+# checked with the sequence, before the age.
+uint8 VERDICT_SEQ_JUMP=7
 
 # Ground commands the FSW has taken so far, this one included (1, 2, ...).
 uint64 seq

@@ -86,6 +86,9 @@ pub struct FswTelemetry {
     pub ground_rejected_duplicate: u64,
     /// Ground commands rejected because `seq` was below the last accepted one.
     pub ground_rejected_out_of_order: u64,
+    /// Ground commands rejected because `seq` jumped more than the window ahead of the last
+    /// accepted one (of 0, before the first).
+    pub ground_rejected_seq_jump: u64,
     /// Ground commands rejected because their stamp was too far from the FSW's time.
     pub ground_rejected_stale: u64,
     /// True while a ground command holds safe mode (until the ground releases it).

@@ -26,10 +26,13 @@ pub enum GroundVerdictCode {
     OutOfOrder = 5,
     /// The stamp is too far from the FSW's time, or the FSW has no time yet.
     Stale = 6,
+    /// `seq` more than the window (256) ahead of the last accepted one (of 0, before the
+    /// first). Checked with the sequence, before the age; the value 7 keeps the older codes.
+    SeqJump = 7,
 }
 
 impl GroundVerdictCode {
-    pub const ALL: [GroundVerdictCode; 7] = [
+    pub const ALL: [GroundVerdictCode; 8] = [
         GroundVerdictCode::Accepted,
         GroundVerdictCode::NonFinite,
         GroundVerdictCode::UnknownCode,
@@ -37,6 +40,7 @@ impl GroundVerdictCode {
         GroundVerdictCode::Duplicate,
         GroundVerdictCode::OutOfOrder,
         GroundVerdictCode::Stale,
+        GroundVerdictCode::SeqJump,
     ];
 
     /// The code with wire value `v`, if there is one.
@@ -44,7 +48,8 @@ impl GroundVerdictCode {
     /// ```
     /// use zulu_msgs::GroundVerdictCode;
     /// assert_eq!(GroundVerdictCode::from_u8(6), Some(GroundVerdictCode::Stale));
-    /// assert_eq!(GroundVerdictCode::from_u8(7), None);
+    /// assert_eq!(GroundVerdictCode::from_u8(7), Some(GroundVerdictCode::SeqJump));
+    /// assert_eq!(GroundVerdictCode::from_u8(8), None);
     /// ```
     pub fn from_u8(v: u8) -> Option<Self> {
         Self::ALL.into_iter().find(|c| *c as u8 == v)
@@ -60,6 +65,7 @@ impl GroundVerdictCode {
             GroundVerdictCode::Duplicate => "DUPLICATE",
             GroundVerdictCode::OutOfOrder => "OUT_OF_ORDER",
             GroundVerdictCode::Stale => "STALE",
+            GroundVerdictCode::SeqJump => "SEQ_JUMP",
         }
     }
 }

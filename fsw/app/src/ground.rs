@@ -50,6 +50,7 @@ pub fn verdict_code(verdict: &GroundVerdict) -> GroundVerdictCode {
         Err(GroundRejection::OutOfRange) => GroundVerdictCode::OutOfRange,
         Err(GroundRejection::Duplicate) => GroundVerdictCode::Duplicate,
         Err(GroundRejection::OutOfOrder) => GroundVerdictCode::OutOfOrder,
+        Err(GroundRejection::SeqJump) => GroundVerdictCode::SeqJump,
         Err(GroundRejection::Stale) => GroundVerdictCode::Stale,
     }
 }
@@ -383,6 +384,7 @@ mod tests {
             Duplicate,
             OutOfOrder,
             Stale,
+            SeqJump,
         ];
         let mut seen = vec![verdict_code(&Ok(GroundAction::EnterSafeMode)) as u8];
         assert_eq!(seen[0], 0);
