@@ -46,6 +46,11 @@ pub struct FswStats {
     pub monitor_dropped: u64,
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
+    /// Samples dropped because a publisher other than the plant's pinned one sent them (or
+    /// before the pin), per topic ("Peers" in the zulu_bus docs).
+    pub foreign_samples: ForeignFromPlant,
+    /// Times a restarted plant's publishers were pinned in place of the gone ones.
+    pub peer_repins: u64,
     pub max_cycle_time_ns: u64,
     /// The stamp of the last frame the FSW stepped (s): how far the plant got, even when
     /// the plant's own records end earlier (a killed plant).
@@ -92,7 +97,28 @@ pub struct PlantStats {
     pub monitor_dropped: u64,
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
+    /// Samples dropped because a publisher other than the FSW's pinned one sent them (or
+    /// before the pin), per topic ("Peers" in the zulu_bus docs).
+    pub foreign_samples: ForeignFromFsw,
+    /// Times a restarted FSW's publishers were pinned in place of the gone ones.
+    pub peer_repins: u64,
     pub rt: RtStatus,
+}
+
+/// Foreign samples on the FSW's two subscriptions (see [`FswStats::foreign_samples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForeignFromPlant {
+    pub sensor_frame: u64,
+    pub plant_health: u64,
+}
+
+/// Foreign samples on the plant's two subscriptions (see [`PlantStats::foreign_samples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForeignFromFsw {
+    pub actuator_command: u64,
+    pub fsw_health: u64,
 }
 
 /// The losses of a process's ROS 2 side thread (zero without one).

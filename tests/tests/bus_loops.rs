@@ -2,15 +2,86 @@
 //! lockstep protocol, record completeness, determinism, command rejection and peer loss.
 //! The real plant and FSW libraries fly through the same loops in the `zulu` end-to-end tests.
 
+use std::any::Any;
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
-use zulu_bus::iox2::{Iox2Node, RunPrefix};
+use zulu_bus::iox2::{Iox2Node, Iox2Publisher, Iox2Subscriber, RunPrefix};
+use zulu_bus::{BusError, BusMessage, BusNode, Publisher, Topic};
 use zulu_fsw_app::{run_fsw, FlightComputer};
 use zulu_harness::config::Mode;
 use zulu_harness::table::Table;
 use zulu_msgs::{ActuatorCommand, FswTelemetry, PlantTruth, SensorFrame, Time};
 use zulu_plant_app::{run_plant, PlantModel};
 use zulu_runtime::LoopConfig;
+
+/// The publishers a loop made on its node, by topic, for the test's stand-in model: a model
+/// that sends malformed samples sends them through its own process's publisher (the one its
+/// peer has pinned), as a faulty plant or FSW would. Another publisher's samples would be
+/// dropped as foreign (`forged_samples_of_other_publishers_change_nothing_and_are_counted`).
+#[derive(Clone, Default)]
+struct Made(Rc<RefCell<Vec<(Topic, AnyPublisher)>>>);
+
+/// An `Rc<RefCell<Iox2Publisher<M>>>` of some message type `M`.
+type AnyPublisher = Rc<dyn Any>;
+
+impl Made {
+    /// The loop's publisher of `topic` (made when the loop started).
+    fn publisher<M: BusMessage>(&self, topic: Topic) -> Rc<RefCell<Iox2Publisher<M>>> {
+        let made = self.0.borrow();
+        let (_, p) = made
+            .iter()
+            .find(|(t, _)| *t == topic)
+            .expect("the loop made this publisher");
+        p.clone()
+            .downcast::<RefCell<Iox2Publisher<M>>>()
+            .expect("the topic's message type")
+    }
+}
+
+/// A publisher shared between the loop and [`Made`].
+struct Shared<M: BusMessage>(Rc<RefCell<Iox2Publisher<M>>>);
+
+impl<M: BusMessage> Publisher<M> for Shared<M> {
+    fn publish(&mut self, msg: &M) -> Result<(), BusError> {
+        self.0.borrow_mut().publish(msg)
+    }
+    fn subscriber_count(&self) -> usize {
+        self.0.borrow().subscriber_count()
+    }
+}
+
+/// An iceoryx2 node whose publishers the test's model can use too (see [`Made`]).
+struct SharingNode {
+    node: Iox2Node,
+    made: Made,
+}
+
+impl SharingNode {
+    fn open(prefix: &RunPrefix, name: &str) -> Self {
+        Self {
+            node: Iox2Node::open(prefix, name).unwrap(),
+            made: Made::default(),
+        }
+    }
+}
+
+impl BusNode for SharingNode {
+    type Pub<M: BusMessage> = Shared<M>;
+    type Sub<M: BusMessage> = Iox2Subscriber<M>;
+    fn publisher<M: BusMessage>(&mut self, topic: Topic) -> Result<Shared<M>, BusError> {
+        let p = Rc::new(RefCell::new(self.node.publisher::<M>(topic)?));
+        self.made
+            .0
+            .borrow_mut()
+            .push((topic, p.clone() as Rc<dyn Any>));
+        Ok(Shared(p))
+    }
+    fn subscriber<M: BusMessage>(&mut self, topic: Topic) -> Result<Iox2Subscriber<M>, BusError> {
+        self.node.subscriber(topic)
+    }
+}
 
 /// A point mass that climbs with the commanded pitch gimbal (a deterministic stand-in).
 struct ToyPlant {
@@ -131,18 +202,15 @@ fn out_dir(name: &str) -> PathBuf {
     d
 }
 
-/// A publisher that sends malformed commands for frame `at` before the good one.
-struct FaultyFsw(
-    EchoFsw,
-    Option<zulu_bus::iox2::Iox2Publisher<ActuatorCommand>>,
-);
+/// A flight computer that sends malformed commands for frame `at` before the good one,
+/// through the FSW's own command publisher.
+struct FaultyFsw(EchoFsw, Made);
 
 impl FlightComputer for FaultyFsw {
     fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand {
         if Some(frame.seq) == self.0.faults_at {
-            use zulu_bus::Publisher;
             let good = EchoFsw::answer(frame);
-            let p = self.1.as_mut().unwrap();
+            let p = self.1.publisher::<ActuatorCommand>(Topic::ActuatorCommand);
             let mut nan = good;
             nan.gimbal_yaw_cmd_rad[1] = f64::NAN;
             let mut range = good;
@@ -153,7 +221,7 @@ impl FlightComputer for FaultyFsw {
             let mut stale = good;
             stale.stamp = Time::from_secs_f64(999.0);
             for bad in [nan, range, old, stale] {
-                p.publish(&bad).unwrap();
+                p.borrow_mut().publish(&bad).unwrap();
             }
         }
         self.0.step(frame)
@@ -179,45 +247,52 @@ fn fly_with(
     lc: LoopConfig,
     faults_at: Option<u64>,
 ) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
-    fly_computer(name, lc, move |node| {
-        let faulty = faults_at.map(|_| {
-            use zulu_bus::BusNode;
-            node.publisher::<ActuatorCommand>(zulu_bus::Topic::ActuatorCommand)
-                .unwrap()
-        });
+    fly_computer(name, lc, move |made| {
         FaultyFsw(
             EchoFsw {
                 tlm: FswTelemetry::default(),
                 faults_at,
                 lost: 0,
             },
-            faulty,
+            made,
         )
     })
 }
 
-/// Flies the FSW loop with the flight computer `make` builds (on the FSW's node) against
-/// [`ToyPlant`]; the records converted to CSV as `zulu fly` does.
+/// Flies the FSW loop with the flight computer `make` builds (given the FSW node's
+/// publishers) against [`ToyPlant`]; the records converted to CSV as `zulu fly` does.
 fn fly_computer<F: FlightComputer>(
     name: &str,
     lc: LoopConfig,
-    make: impl FnOnce(&mut Iox2Node) -> F + Send + 'static,
+    make: impl FnOnce(Made) -> F + Send + 'static,
 ) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
-    let prefix = RunPrefix::unique();
-    let out = out_dir(name);
-    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
-    let fsw = std::thread::spawn(move || {
-        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
-        let mut fc = make(&mut node);
-        run_fsw(&mut node, &mut fc, &lc2, &o2).unwrap()
-    });
-    let mut node = Iox2Node::open(&prefix, "plant").unwrap();
-    let mut plant = ToyPlant {
+    let toy = ToyPlant {
         k: 0,
         dt: 0.01,
         alt_ft: 1000.0,
         vel_ft_s: 0.0,
     };
+    fly_models(name, lc, make, |_| toy)
+}
+
+/// Flies the FSW loop with the flight computer `make_fc` builds against the plant model
+/// `make_plant` builds (each given its node's publishers).
+fn fly_models<F: FlightComputer, P: PlantModel>(
+    name: &str,
+    lc: LoopConfig,
+    make_fc: impl FnOnce(Made) -> F + Send + 'static,
+    make_plant: impl FnOnce(Made) -> P,
+) -> (PathBuf, zulu_plant_app::PlantStats, zulu_fsw_app::FswStats) {
+    let prefix = RunPrefix::unique();
+    let out = out_dir(name);
+    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
+    let fsw = std::thread::spawn(move || {
+        let mut node = SharingNode::open(&p2, "fsw");
+        let mut fc = make_fc(node.made.clone());
+        run_fsw(&mut node, &mut fc, &lc2, &o2).unwrap()
+    });
+    let mut node = SharingNode::open(&prefix, "plant");
+    let mut plant = make_plant(node.made.clone());
     let ps = run_plant(&mut node, &mut plant, &lc, &out).unwrap();
     let fs = fsw.join().unwrap();
     drop(node);
@@ -340,88 +415,87 @@ fn a_silent_plant_puts_the_fsw_in_safe_mode() {
     prefix.remove_files();
 }
 
+/// The real flight software as the FSW loop's flight computer.
+struct Real(zulu_fsw::FlightSoftware);
+
+impl Real {
+    fn new() -> Self {
+        let params = zulu_fsw::FswParams::embedded().unwrap();
+        Self(zulu_fsw::FlightSoftware::new(params, zulu_fsw::FswConfig::default()).unwrap())
+    }
+}
+
+impl FlightComputer for Real {
+    fn step(&mut self, f: &SensorFrame) -> ActuatorCommand {
+        self.0.step(f)
+    }
+    fn telemetry(&self) -> FswTelemetry {
+        self.0.telemetry()
+    }
+    fn peer_lost(&mut self) {}
+}
+
+/// A plant that sends, around frame 50, a NaN frame, a duplicate (frame 50's seq with other
+/// values) and an out-of-order frame (each answered by the FSW and refused by the plant
+/// loop), and frame 50 again bit for bit (a watchdog's re-offer: not stepped, answered again
+/// with frame 50's command, which the plant passes over), through its own sensor publisher.
+struct Injector {
+    toy: ToyPlant,
+    made: Made,
+}
+
+impl PlantModel for Injector {
+    fn time_s(&self) -> f64 {
+        self.toy.time_s()
+    }
+    fn sensors(&self) -> SensorFrame {
+        self.toy.sensors()
+    }
+    fn truth(&self) -> PlantTruth {
+        self.toy.truth()
+    }
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        if self.toy.k == 50 {
+            let last = self.toy.sensors();
+            let mut nan = last;
+            nan.seq += 1;
+            nan.stamp = Time::from_secs_f64((last.seq + 1) as f64 * 0.01);
+            nan.gyro_rate_rad_s[1] = f64::NAN;
+            let mut dup = last;
+            dup.nav_alt_ft += 1.0;
+            let mut old = last;
+            old.seq -= 2;
+            old.stamp = Time::from_secs_f64((last.seq - 2) as f64 * 0.01);
+            let p = self.made.publisher::<SensorFrame>(Topic::SensorFrame);
+            for bad in [last, nan, dup, old] {
+                p.borrow_mut().publish(&bad).unwrap();
+            }
+        }
+        self.toy.step_frame(cmd)
+    }
+}
+
 /// The real flight software behind the FSW loop: malformed sensor frames are rejected and
 /// counted by the FSW (its telemetry, recorded), while the plant side counts the answers it
 /// refuses.
 #[test]
 fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
-    use zulu_bus::{BusNode, Publisher};
-    let prefix = RunPrefix::unique();
-    let out = out_dir("real_fsw");
-    let lc = loop_config(200);
-    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
-    let fsw = std::thread::spawn(move || {
-        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
-        let params = zulu_fsw::FswParams::embedded().unwrap();
-        let fsw = zulu_fsw::FlightSoftware::new(params, zulu_fsw::FswConfig::default()).unwrap();
-        struct Real(zulu_fsw::FlightSoftware);
-        impl FlightComputer for Real {
-            fn step(&mut self, f: &SensorFrame) -> ActuatorCommand {
-                self.0.step(f)
-            }
-            fn telemetry(&self) -> FswTelemetry {
-                self.0.telemetry()
-            }
-            fn peer_lost(&mut self) {}
-        }
-        run_fsw(&mut node, &mut Real(fsw), &lc2, &o2).unwrap()
-    });
-    // A plant that sends, around frame 50, a NaN frame, a duplicate (frame 50's seq with other
-    // values) and an out-of-order frame (each answered by the FSW and refused by the plant
-    // loop), and frame 50 again bit for bit (a watchdog's re-offer: not stepped, answered
-    // again with frame 50's command, which the plant passes over), through its own publisher.
-    struct Injector {
-        toy: ToyPlant,
-        bad: zulu_bus::iox2::Iox2Publisher<SensorFrame>,
-    }
-    impl PlantModel for Injector {
-        fn time_s(&self) -> f64 {
-            self.toy.time_s()
-        }
-        fn sensors(&self) -> SensorFrame {
-            self.toy.sensors()
-        }
-        fn truth(&self) -> PlantTruth {
-            self.toy.truth()
-        }
-        fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
-            if self.toy.k == 50 {
-                let last = self.toy.sensors();
-                let mut nan = last;
-                nan.seq += 1;
-                nan.stamp = Time::from_secs_f64((last.seq + 1) as f64 * 0.01);
-                nan.gyro_rate_rad_s[1] = f64::NAN;
-                let mut dup = last;
-                dup.nav_alt_ft += 1.0;
-                let mut old = last;
-                old.seq -= 2;
-                old.stamp = Time::from_secs_f64((last.seq - 2) as f64 * 0.01);
-                for bad in [last, nan, dup, old] {
-                    self.bad.publish(&bad).unwrap();
-                }
-            }
-            self.toy.step_frame(cmd)
-        }
-    }
-    let mut node = Iox2Node::open(&prefix, "plant").unwrap();
-    let bad = node
-        .publisher::<SensorFrame>(zulu_bus::Topic::SensorFrame)
-        .unwrap();
     let toy = ToyPlant {
         k: 0,
         dt: 0.01,
         alt_ft: 43_000.0,
         vel_ft_s: 0.0,
     };
-    let ps = run_plant(&mut node, &mut Injector { toy, bad }, &lc, &out).unwrap();
-    let fs = fsw.join().unwrap();
+    let (out, ps, fs) = fly_models(
+        "real_fsw",
+        loop_config(200),
+        |_| Real::new(),
+        |made| Injector { toy, made },
+    );
     assert_eq!(
         fs.frames_reoffered, 1,
         "frame 50 again, bit for bit: not stepped"
     );
-    drop(node);
-    prefix.remove_files();
-    zulu_harness::record_csv::convert_run_records(&out).unwrap();
     let rec = Table::read(&out.join("fsw_record.csv")).unwrap();
     let last = rec.rows.last().unwrap();
     let get = |c: &str| last[rec.col(c).unwrap()] as u64;
@@ -433,6 +507,8 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     assert_eq!(ps.answers_repeated, 1);
     assert_eq!(ps.commands_accepted, 200);
     assert!(ps.rejected_total >= 3, "{:?}", ps.rejected);
+    assert_eq!(fs.foreign_samples, Default::default(), "all from the plant");
+    let _ = std::fs::remove_dir_all(out);
 }
 
 /// Answers frame `at` out of range (a command the plant refuses) the first `refused_steps`
@@ -512,6 +588,218 @@ fn hang_guard(test: &'static str, secs: u64) -> std::sync::Arc<std::sync::atomic
         }
     });
     done
+}
+
+/// The forgers' iceoryx2 nodes and publishers, kept open from the frame they first sent
+/// until the flight ends.
+struct Forgers {
+    _nodes: Vec<Iox2Node>,
+    frames: Iox2Publisher<SensorFrame>,
+    plant_health: Iox2Publisher<zulu_msgs::Health>,
+    commands: Iox2Publisher<ActuatorCommand>,
+    fsw_health: Iox2Publisher<zulu_msgs::Health>,
+}
+
+/// Forged samples sent once, at frame `FORGE_AT` of a running lockstep flight.
+const FORGE_AT: u64 = 100;
+const FORGED_FRAMES: u64 = 10;
+const FORGED_COMMANDS: u64 = 5;
+
+/// [`ToyPlant`], with forgers in the same test process: at frame [`FORGE_AT`] two other nodes,
+/// named "plant" and "fsw" like the genuine ones, open publishers on the run's bus and send
+/// what would change or end the flight if it were obeyed: sensor frames numbered ahead of
+/// the plant's (they arrive before the genuine ones, with another altitude), the plant's
+/// `Health { state: FINISHED }` to the FSW, the FSW's to the plant, and actuator commands for
+/// the next frames with `cutoff` and a full pitch gimbal.
+struct ForgedPlant {
+    toy: ToyPlant,
+    prefix: RunPrefix,
+    forgers: Option<Forgers>,
+}
+
+impl PlantModel for ForgedPlant {
+    fn time_s(&self) -> f64 {
+        self.toy.time_s()
+    }
+    fn sensors(&self) -> SensorFrame {
+        self.toy.sensors()
+    }
+    fn truth(&self) -> PlantTruth {
+        self.toy.truth()
+    }
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        if self.toy.k == FORGE_AT {
+            let mut plant = Iox2Node::open(&self.prefix, "plant").unwrap();
+            let mut fsw = Iox2Node::open(&self.prefix, "fsw").unwrap();
+            let mut f = Forgers {
+                frames: plant.publisher(Topic::SensorFrame).unwrap(),
+                plant_health: plant.publisher(Topic::PlantHealth).unwrap(),
+                commands: fsw.publisher(Topic::ActuatorCommand).unwrap(),
+                fsw_health: fsw.publisher(Topic::FswHealth).unwrap(),
+                _nodes: vec![plant, fsw],
+            };
+            let finished = zulu_msgs::Health {
+                state: zulu_msgs::NodeState::Finished as u8,
+                ..Default::default()
+            };
+            for i in 1..=FORGED_FRAMES {
+                let mut frame = self.toy.sensors();
+                frame.seq += i;
+                frame.stamp = Time::from_secs_f64(frame.seq as f64 * self.toy.dt);
+                frame.nav_alt_ft += 5_000.0;
+                f.frames.publish(&frame).unwrap();
+            }
+            f.plant_health.publish(&finished).unwrap();
+            f.fsw_health.publish(&finished).unwrap();
+            for i in 1..=FORGED_COMMANDS {
+                let seq = self.toy.k + i;
+                f.commands
+                    .publish(&ActuatorCommand {
+                        seq,
+                        stamp: Time::from_secs_f64(seq as f64 * self.toy.dt),
+                        gimbal_pitch_cmd_rad: [0.1, 0.0, 0.0],
+                        cutoff: true,
+                        phase: 5,
+                        ..Default::default()
+                    })
+                    .unwrap();
+            }
+            self.forgers = Some(f);
+        }
+        self.toy.step_frame(cmd)
+    }
+}
+
+/// Forged samples from other publishers in the same process, sent into a running lockstep
+/// flight, are never obeyed: the records are byte-identical to the untouched flight's, the
+/// flight ends as it does, and every forged sample is counted as foreign, per topic.
+#[test]
+fn forged_samples_of_other_publishers_change_nothing_and_are_counted() {
+    // An obeyed forged FINISHED would end the FSW and leave the lockstep plant waiting.
+    let done = hang_guard("forged_samples_of_other_publishers", 120);
+    let frames = 400;
+    let (calm, calm_ps, calm_fs) = fly("forged_calm", frames, None);
+    let prefix = RunPrefix::unique();
+    let out = out_dir("forged");
+    let lc = loop_config(frames);
+    let (p2, o2, lc2) = (prefix.clone(), out.clone(), lc.clone());
+    let fsw = std::thread::spawn(move || {
+        let mut node = Iox2Node::open(&p2, "fsw").unwrap();
+        let mut fc = EchoFsw {
+            tlm: FswTelemetry::default(),
+            faults_at: None,
+            lost: 0,
+        };
+        run_fsw(&mut node, &mut fc, &lc2, &o2).unwrap()
+    });
+    let mut node = Iox2Node::open(&prefix, "plant").unwrap();
+    let mut plant = ForgedPlant {
+        toy: ToyPlant {
+            k: 0,
+            dt: 0.01,
+            alt_ft: 1000.0,
+            vel_ft_s: 0.0,
+        },
+        prefix: prefix.clone(),
+        forgers: None,
+    };
+    let ps = run_plant(&mut node, &mut plant, &lc, &out).unwrap();
+    let fs = fsw.join().unwrap();
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    assert!(plant.forgers.is_some(), "the forgers sent");
+    drop((plant, node));
+    prefix.remove_files();
+    zulu_harness::record_csv::convert_run_records(&out).unwrap();
+    for file in ["plant_truth.csv", "plant_sensors.csv"] {
+        let (a, b) = (
+            std::fs::read(calm.join(file)).unwrap(),
+            std::fs::read(out.join(file)).unwrap(),
+        );
+        assert!(a == b, "{file} differs from the untouched flight's");
+    }
+    // The FSW's record: every command, and what it accepted (its cycle times are wall clock).
+    let (a, b) = (
+        Table::read(&calm.join("fsw_record.csv")).unwrap(),
+        Table::read(&out.join("fsw_record.csv")).unwrap(),
+    );
+    assert_eq!(a.rows.len(), b.rows.len());
+    let compared: Vec<usize> = a
+        .names
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| {
+            c.starts_with("command.")
+                || ["telemetry.seq", "telemetry.frames_accepted"].contains(&c.as_str())
+        })
+        .map(|(i, _)| i)
+        .collect();
+    assert!(compared.len() > 10);
+    for (ra, rb) in a.rows.iter().zip(&b.rows) {
+        for &i in &compared {
+            assert_eq!(ra[i].to_bits(), rb[i].to_bits(), "{}", a.names[i]);
+        }
+    }
+    assert_eq!(
+        (ps.frames, ps.end_reason.as_str()),
+        (calm_ps.frames, calm_ps.end_reason.as_str())
+    );
+    assert_eq!(ps.insertion_time_s, None, "no forged cutoff taken");
+    assert_eq!(fs.end_reason, calm_fs.end_reason);
+    assert_eq!(fs.frames_stepped, frames);
+    assert_eq!(
+        fs.foreign_samples,
+        zulu_fsw_app::ForeignFromPlant {
+            sensor_frame: FORGED_FRAMES,
+            plant_health: 1
+        }
+    );
+    assert_eq!(
+        ps.foreign_samples,
+        zulu_plant_app::ForeignFromFsw {
+            actuator_command: FORGED_COMMANDS,
+            fsw_health: 1
+        }
+    );
+    assert_eq!((ps.rejected_total, ps.held_frames), (0, 0));
+    for d in [calm, out] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// A publisher already there beside the peer's at the start-up handshake: the FSW cannot
+/// tell which is the plant, pins none, and does not fly; it fails at its connect timeout and
+/// says why.
+#[test]
+fn two_publishers_at_the_handshake_pin_none_and_the_fsw_says_so() {
+    let prefix = RunPrefix::unique();
+    let out = out_dir("two_at_start");
+    let lc = loop_config_with(100, &["run.connect_timeout_s=0.5".to_string()]);
+    let mut plant = Iox2Node::open(&prefix, "plant").unwrap();
+    let mut other = Iox2Node::open(&prefix, "plant").unwrap();
+    let _frames = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+    let _health = plant
+        .publisher::<zulu_msgs::Health>(Topic::PlantHealth)
+        .unwrap();
+    let _cmds = plant
+        .subscriber::<ActuatorCommand>(Topic::ActuatorCommand)
+        .unwrap();
+    let _forged = other.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+    let mut fsw = Iox2Node::open(&prefix, "fsw").unwrap();
+    let mut fc = EchoFsw {
+        tlm: FswTelemetry::default(),
+        faults_at: None,
+        lost: 0,
+    };
+    let e = run_fsw(&mut fsw, &mut fc, &lc, &out).unwrap_err();
+    assert!(e.contains("did not connect"), "{e}");
+    assert!(
+        e.contains("sensor_frame had 2 publishers, so none was pinned"),
+        "{e}"
+    );
+    assert_eq!(fc.tlm.frames_accepted, 0, "nothing flown");
+    drop((fsw, plant, other));
+    prefix.remove_files();
+    let _ = std::fs::remove_dir_all(out);
 }
 
 /// A command that passed every check but that the model's step still refuses does not end

@@ -556,3 +556,241 @@ fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// What a forger in the test process sent into a flight, per topic.
+#[derive(Debug, Default, Clone, Copy)]
+struct Forged {
+    frames: u64,
+    plant_health: u64,
+    commands: u64,
+    fsw_health: u64,
+}
+
+/// Frames and commands forged per batch, numbered ahead of the flight.
+const FORGED_AHEAD: u64 = 5;
+/// Batches a forger sends, one per frame of the flight it sees go by.
+const FORGED_BATCHES: u32 = 20;
+
+/// Forges into a running lockstep flight from the test process, on nodes named like the
+/// genuine ones (`plant_node` "plant", `fsw_node` "fsw"), once `watch` (an open subscriber on
+/// the plant's heartbeats: watching a topic a handshake counts subscribers of would let that
+/// side start early) has seen the flight at frame `from_seq`. Per heartbeat it sees go by:
+/// sensor frames numbered ahead of the plant's (so they arrive before the genuine ones),
+/// pitched 0.3 rad nose-up (flown, they would steer the vehicle into a Q-alpha far beyond its
+/// limits), the plant's `Health { state: FINISHED }` (would end the FSW's mission), actuator
+/// commands for those frames with `cutoff` (would end the flight at once) and the FSW's
+/// FINISHED. Returns what it sent and its endpoints (to be kept open until the flight is
+/// over); `None` if the flight never reached `from_seq`.
+fn forge<N: zulu_bus::BusNode>(
+    plant_node: &mut N,
+    fsw_node: &mut N,
+    mut watch: impl FnMut() -> Option<zulu_msgs::Health>,
+    from_seq: u64,
+) -> Option<(Forged, Box<dyn std::any::Any>)>
+where
+    N::Pub<zulu_msgs::SensorFrame>: 'static,
+    N::Pub<zulu_msgs::Health>: 'static,
+    N::Pub<zulu_msgs::ActuatorCommand>: 'static,
+{
+    use zulu_bus::{Publisher, Topic};
+    use zulu_msgs::{ActuatorCommand, Health, NodeState, SensorFrame, Time};
+    const FRAME_S: f64 = 0.01;
+    // The frame the flight is at, from the newest heartbeat's stamp.
+    let mut now = |timeout: Duration| -> Option<u64> {
+        let t0 = Instant::now();
+        let mut last = None;
+        while t0.elapsed() < timeout {
+            while let Some(h) = watch() {
+                last = Some((h.stamp.as_secs_f64() / FRAME_S).round() as u64);
+            }
+            if last.is_some() {
+                return last;
+            }
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        None
+    };
+    // The pins are made at the handshake: publish nothing before the flight is under way.
+    let mut at = now(Duration::from_secs(60))?;
+    while at < from_seq {
+        at = now(Duration::from_secs(10))?;
+    }
+    let mut frames = plant_node
+        .publisher::<SensorFrame>(Topic::SensorFrame)
+        .ok()?;
+    let mut plant_health = plant_node.publisher::<Health>(Topic::PlantHealth).ok()?;
+    let mut commands = fsw_node
+        .publisher::<ActuatorCommand>(Topic::ActuatorCommand)
+        .ok()?;
+    let mut fsw_health = fsw_node.publisher::<Health>(Topic::FswHealth).ok()?;
+    let finished = Health {
+        state: NodeState::Finished as u8,
+        ..Health::default()
+    };
+    let mut sent = Forged::default();
+    for _ in 0..FORGED_BATCHES {
+        for i in 1..=FORGED_AHEAD {
+            let seq = at + i;
+            let stamp = Time::from_secs_f64(seq as f64 * FRAME_S);
+            let mut f = SensorFrame {
+                seq,
+                stamp,
+                stage: 1,
+                nav_alt_ft: 43_000.0,
+                nav_vel_ned_ft_s: [800.0, 0.0, 0.0],
+                ..SensorFrame::default()
+            };
+            f.nav_euler_rad[1] = 0.3;
+            sent.frames += u64::from(frames.publish(&f).is_ok());
+            let cmd = ActuatorCommand {
+                seq,
+                stamp,
+                cutoff: true,
+                gimbal_pitch_cmd_rad: [0.1; 3],
+                phase: 5,
+                ..ActuatorCommand::default()
+            };
+            sent.commands += u64::from(commands.publish(&cmd).is_ok());
+        }
+        sent.plant_health += u64::from(plant_health.publish(&finished).is_ok());
+        sent.fsw_health += u64::from(fsw_health.publish(&finished).is_ok());
+        // The next batch once the flight has moved on (its end ends the forging).
+        match now(Duration::from_secs(5)) {
+            Some(k) => at = k,
+            None => break,
+        }
+    }
+    Some((sent, Box::new((frames, plant_health, commands, fsw_health))))
+}
+
+/// Starts `zulu fly` on `cfg` with `sets`, its output collected by a thread (so a full pipe
+/// never stalls the flight while the test forges).
+fn fly_in_background(cfg: &str, out: &Path, sets: &[String]) -> std::thread::JoinHandle<Output> {
+    let mut cmd = Command::new(zulu());
+    cmd.arg("fly").arg(config(cfg)).arg("--out").arg(out);
+    for s in sets {
+        cmd.arg("--set").arg(s);
+    }
+    let child = cmd
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run zulu");
+    std::thread::spawn(move || child.wait_with_output().expect("zulu's output"))
+}
+
+fn stats_json(out: &Path, who: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join(format!("{who}_stats.json"))).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Each forged topic was counted as foreign by its receiver, at least once (every forged
+/// sample that reached it; a receiver's buffer of 16 per publisher may drop the oldest under
+/// load) and never more than the forger sent.
+fn assert_foreign_counted(out: &Path, sent: Forged) {
+    let (fsw, plant) = (stats_json(out, "fsw"), stats_json(out, "plant"));
+    for (stats, topic, n) in [
+        (&fsw, "sensor_frame", sent.frames),
+        (&fsw, "plant_health", sent.plant_health),
+        (&plant, "actuator_command", sent.commands),
+        (&plant, "fsw_health", sent.fsw_health),
+    ] {
+        let counted = stats["foreign_samples"][topic].as_u64().unwrap();
+        assert!(
+            (1..=n).contains(&counted),
+            "{topic}: {counted} foreign samples counted of {n} forged: {stats}"
+        );
+    }
+    assert_eq!(plant["rejected_total"], 0, "{plant}");
+    assert_eq!(plant["insertion_time_s"], serde_json::Value::Null);
+    assert_eq!(fsw["end_reason"], "plant finished the flight", "{fsw}");
+    let s = summary(out);
+    assert_eq!(s["rejected_frames"], 0, "{s}");
+    assert_eq!(s["fsw_safe_mode_cycles"], 0, "{s}");
+}
+
+/// The flight forged into is paced (10x real time: 3 s of wall clock for the forger to act
+/// in; pacing changes nothing in a lockstep flight) and as long as the untouched one.
+const FORGED_FLIGHT_SETS: [&str; 2] = ["run.duration_s=30", "run.lockstep_speedup_max=10"];
+
+/// Forged samples from another process on the iceoryx2 bus (the test process, on nodes named
+/// "plant" and "fsw", after the start-up handshake) change nothing: flight.csv is byte for
+/// byte the untouched flight's, and each forged topic is counted as foreign.
+#[test]
+fn forged_samples_from_another_process_change_nothing_over_iceoryx2() {
+    let (calm, forged) = (out_dir("forged_calm_iox2"), out_dir("forged_iox2"));
+    let o = fly("nominal_iox2.toml", &calm, &["run.duration_s=30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let prefix = zulu_bus::iox2::RunPrefix::unique();
+    let mut sets: Vec<String> = FORGED_FLIGHT_SETS.iter().map(|s| s.to_string()).collect();
+    sets.push(format!("run.prefix={}", prefix.as_str()));
+    let mut plant_node = zulu_bus::iox2::Iox2Node::open(&prefix, "plant").unwrap();
+    let mut fsw_node = zulu_bus::iox2::Iox2Node::open(&prefix, "fsw").unwrap();
+    let mut watch = plant_node
+        .open_subscriber::<zulu_msgs::Health>(zulu_bus::Topic::PlantHealth)
+        .unwrap();
+    let flight = fly_in_background("nominal_iox2.toml", &forged, &sets);
+    let forging = forge(
+        &mut plant_node,
+        &mut fsw_node,
+        || zulu_bus::Subscriber::try_recv(&mut watch).ok().flatten(),
+        200,
+    );
+    let o = flight.join().unwrap();
+    let err = stderr(&o);
+    let sent = forging.map(|(sent, endpoints)| {
+        drop(endpoints);
+        sent
+    });
+    drop((watch, plant_node, fsw_node));
+    prefix.remove_files();
+    assert!(o.status.success(), "{err}");
+    let sent = sent.expect("the flight never reached frame 200");
+    assert_same_flight_csv(&calm, &forged, "the forged samples changed the flight");
+    assert_foreign_counted(&forged, sent);
+    assert!(
+        err.contains("from a publisher other than the plant's pinned one was dropped"),
+        "{err}"
+    );
+    for d in [calm, forged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// The same over the ROS 2 bus: after the handshake, nodes that merely call themselves
+/// `/zulu/plant` and `/zulu/fsw` (the test process) publish forged frames, heartbeats and
+/// commands; the pinned writers' GUIDs are not theirs, so nothing of it is obeyed and the
+/// flight is byte for byte the untouched one (over iceoryx2: the same flight).
+#[test]
+fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
+    use zulu_bus::ros2::{Ros2Config, Ros2Node};
+    let (calm, forged) = (out_dir("forged_calm_ros2"), out_dir("forged_ros2"));
+    let o = fly("nominal_iox2.toml", &calm, &["run.duration_s=30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A domain of its own (the other ROS 2 flights here use 100..=199).
+    let domain = 202 + (std::process::id() % 8) as u16;
+    let mut sets: Vec<String> = FORGED_FLIGHT_SETS.iter().map(|s| s.to_string()).collect();
+    sets.push(format!("ros2.domain_id={domain}"));
+    let mut plant_node = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+    let mut fsw_node = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut watch = plant_node
+        .ros_subscriber::<zulu_msgs::Health>(zulu_bus::Topic::PlantHealth.name())
+        .unwrap();
+    let flight = fly_in_background("nominal_ros2.toml", &forged, &sets);
+    let forging = forge(
+        &mut plant_node,
+        &mut fsw_node,
+        || watch.take().ok().flatten(),
+        200,
+    );
+    let o = flight.join().unwrap();
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    let (sent, endpoints) = forging.expect("the flight never reached frame 200");
+    drop((endpoints, watch, plant_node, fsw_node));
+    assert_same_flight_csv(&calm, &forged, "the forged samples changed the flight");
+    assert_foreign_counted(&forged, sent);
+    for d in [calm, forged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

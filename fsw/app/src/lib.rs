@@ -23,7 +23,7 @@ pub use ground::{
     GROUND_QUEUE_CAPACITY,
 };
 pub use reoffer::{Reoffers, ANSWERS_AGAIN_MAX};
-pub use run::{run_fsw, run_fsw_tapped, FswStats};
+pub use run::{run_fsw, run_fsw_tapped, ForeignFromPlant, FswStats};
 
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 

@@ -2,14 +2,14 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, PeerPin, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeId, NodeState, SensorFrame};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
 pub use zulu_runtime::record_types::FswRecord;
 use zulu_runtime::record_types::{record_path, stem, FswTiming};
-pub use zulu_runtime::stats::FswStats;
 use zulu_runtime::stats::{write_stats, FSW_STATS_FILE};
+pub use zulu_runtime::stats::{ForeignFromPlant, FswStats};
 use zulu_runtime::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
     poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LoopConfig, MonitorTap,
@@ -110,14 +110,22 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         .map_err(bus)?;
     let mut health_pub = node.publisher::<Health>(Topic::FswHealth).map_err(bus)?;
 
+    // Start-up handshake: the plant's subscriber is there and its two publishers are pinned
+    // (the only ones obeyed from now on: "Peers" in the zulu_bus docs).
     let deadline = monotonic_ns() + lc.connect_timeout_ns;
+    let mut pins = (
+        PeerPin::Unpinned { candidates: 0 },
+        PeerPin::Unpinned { candidates: 0 },
+    );
     let connected = handshake(deadline, || {
-        (commands.subscriber_count() > 0 && sensors.publisher_count() > 0).then_some(())
+        pins = (sensors.pin_peer(), plant_health.pin_peer());
+        (commands.subscriber_count() > 0 && pins.0.is_ready() && pins.1.is_ready()).then_some(())
     });
     if connected.is_none() {
         return Err(format!(
-            "fsw: the plant did not connect within {:.1} s",
-            lc.connect_timeout_ns as f64 * 1e-9
+            "fsw: the plant did not connect within {:.1} s{}",
+            lc.connect_timeout_ns as f64 * 1e-9,
+            unpinned_why(&[(Topic::SensorFrame, pins.0), (Topic::PlantHealth, pins.1)])
         ));
     }
     let lossless = lc.mode == Mode::Lockstep;
@@ -327,7 +335,36 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                     ));
                     fc.peer_lost();
                 }
+                // A restarted plant: its publishers are pinned once the gone ones' places are
+                // free (the re-pin rule, "Peers" in the zulu_bus docs), looked at while the
+                // plant is lost: lockstep after each empty wait (a watchdog frame), real time
+                // every peer_timeout_frames cycles (it reads iceoryx2's node registry).
+                let repin_due = lc.mode == Mode::Lockstep
+                    || k.is_multiple_of(u64::from(lc.peer_timeout_frames.max(1)));
+                if watch.is_lost() && repin_due {
+                    stats.peer_repins += repin(&mut sensors, Topic::SensorFrame, &mut log)
+                        + repin(&mut plant_health, Topic::PlantHealth, &mut log);
+                }
             }
+        }
+        let foreign = ForeignFromPlant {
+            sensor_frame: sensors.foreign(),
+            plant_health: plant_health.foreign(),
+        };
+        if foreign != stats.foreign_samples {
+            say_first_foreign(
+                &mut log,
+                Topic::SensorFrame,
+                stats.foreign_samples.sensor_frame,
+                foreign.sensor_frame,
+            );
+            say_first_foreign(
+                &mut log,
+                Topic::PlantHealth,
+                stats.foreign_samples.plant_health,
+                foreign.plant_health,
+            );
+            stats.foreign_samples = foreign;
         }
         let state = if watch.is_lost() {
             NodeState::Safe
@@ -384,6 +421,10 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     };
     stats.end_reason = end_reason;
     stats.last_frame_t_s = last_stamp.as_secs_f64();
+    stats.foreign_samples = ForeignFromPlant {
+        sensor_frame: sensors.foreign(),
+        plant_health: plant_health.foreign(),
+    };
     stats.peer_timeouts = watch.timeouts;
     stats.peer_recoveries = watch.recoveries;
     stats.records_dropped = rec.dropped();
@@ -423,6 +464,50 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
     }
     write_stats(out, FSW_STATS_FILE, &stats).map_err(|e| format!("fsw: {e}"))?;
     Ok(stats)
+}
+
+/// Applies the re-pin rule to `sub` (see [`Subscriber::pin_peer`]); says a new pin. Returns
+/// 1 for a new pin, else 0.
+fn repin<M: zulu_bus::BusMessage>(
+    sub: &mut impl Subscriber<M>,
+    topic: Topic,
+    log: &mut EventLog,
+) -> u64 {
+    if sub.pin_peer() != (PeerPin::Pinned { new: true }) {
+        return 0;
+    }
+    log.say(format!(
+        "fsw: {}: the plant's publisher pinned before is gone; its one successor is pinned (a restarted plant)",
+        topic.name()
+    ));
+    1
+}
+
+/// Says, once per topic, that samples of a foreign publisher were dropped.
+fn say_first_foreign(log: &mut EventLog, topic: Topic, before: u64, now: u64) {
+    if before == 0 && now > 0 {
+        log.say(format!(
+            "fsw: warning: a sample on {} from a publisher other than the plant's pinned one was dropped (counted in foreign_samples; said once per topic)",
+            topic.name()
+        ));
+    }
+}
+
+/// Why a handshake could not pin its peer, for the connect-timeout error: empty unless some
+/// topic had two or more publishers (none pinned: the process cannot tell which is its peer).
+pub(crate) fn unpinned_why(pins: &[(Topic, PeerPin)]) -> String {
+    let mut why = String::new();
+    for (topic, pin) in pins {
+        if let PeerPin::Unpinned { candidates } = pin {
+            if *candidates > 1 {
+                why.push_str(&format!(
+                    "; {} had {candidates} publishers, so none was pinned (which is the peer cannot be told)",
+                    topic.name()
+                ));
+            }
+        }
+    }
+    why
 }
 
 fn rejected_total(t: &FswTelemetry) -> u64 {

@@ -63,7 +63,7 @@ where
         let mut frames_in = node.subscriber::<SensorFrame>(Topic::SensorFrame)?;
         let mut cmds_out = node.publisher::<ActuatorCommand>(Topic::ActuatorCommand)?;
         poll("plant endpoints", || {
-            (frames_in.publisher_count() > 0 && cmds_out.subscriber_count() > 0).then_some(())
+            (frames_in.pin_peer().is_ready() && cmds_out.subscriber_count() > 0).then_some(())
         });
         for _ in 0..total {
             let frame = poll("sensor frame", || frames_in.try_recv().expect("receive"));
@@ -85,7 +85,7 @@ where
         let mut frames_out = node.publisher::<SensorFrame>(Topic::SensorFrame)?;
         let mut cmds_in = node.subscriber::<ActuatorCommand>(Topic::ActuatorCommand)?;
         poll("FSW endpoints", || {
-            (frames_out.subscriber_count() > 0 && cmds_in.publisher_count() > 0).then_some(())
+            (frames_out.subscriber_count() > 0 && cmds_in.pin_peer().is_ready()).then_some(())
         });
         // ROS 2 discovery is per endpoint pair: give the reverse direction a moment too.
         thread::sleep(Duration::from_millis(200));

@@ -32,10 +32,10 @@ fn main() -> Result<(), zulu_bus::BusError> {
     let matched = Instant::now();
     poll("match", || {
         (frames_out.subscriber_count() > 0
-            && frames_in.publisher_count() > 0
+            && frames_in.pin_peer().is_ready()
             && cmds_out.subscriber_count() > 0
-            && cmds_in.publisher_count() > 0)
-            .then_some(())
+            && cmds_in.pin_peer().is_ready())
+        .then_some(())
     });
     let match_time = matched.elapsed();
 

@@ -42,6 +42,14 @@ impl Topic {
         all
     };
 
+    /// Whether a bus subscriber of this topic takes only its pinned peer's samples (see
+    /// "Peers" in the crate docs): every topic between the two processes. The ground
+    /// station's topic is foreign by design: its subscriber is open, and the FSW validates
+    /// each command itself.
+    pub fn is_peer_pinned(self) -> bool {
+        self != Topic::GroundCommand
+    }
+
     /// The topic's name under the namespace.
     pub fn name(self) -> &'static str {
         match self {
@@ -83,6 +91,12 @@ mod tests {
         assert_eq!(seen, [1; Topic::ALL.len()], "each topic once in Topic::ALL");
         assert_eq!(Topic::ALL[..Topic::BUS.len()], Topic::BUS);
         assert!(!Topic::BUS.contains(&Topic::GroundCommand));
+    }
+
+    #[test]
+    fn every_bus_topic_is_peer_pinned_and_only_the_ground_command_is_open() {
+        assert!(Topic::BUS.iter().all(|t| t.is_peer_pinned()));
+        assert!(!Topic::GroundCommand.is_peer_pinned());
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! removes a run's files.
 
 use zulu_bus::iox2::{Iox2Node, RunPrefix};
-use zulu_bus::{BusMessage, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusMessage, BusNode, PeerPin, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, PlantTruth, SensorFrame};
 
 /// A message whose every field holds a different value (integers count up, floats carry
@@ -43,6 +43,7 @@ fn roundtrip<M: BusMessage + PartialEq>(a: &mut Iox2Node, b: &mut Iox2Node, topi
     let mut publ = a.publisher::<M>(topic).expect("publisher");
     wait_connected(&publ);
     assert_eq!(sub.publisher_count(), 1, "{}", M::TYPE_NAME);
+    assert_eq!(sub.pin_peer(), PeerPin::Pinned { new: true });
     let sent: Vec<M> = (0..5).map(|k| distinct::<M>(k * 1000)).collect();
     for m in &sent {
         publ.publish(m).expect("publish");
@@ -82,6 +83,7 @@ fn lockstep_depth_never_drops_and_overflow_drops_oldest() {
         let mut sub = b.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
         let mut publ = a.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
         wait_connected(&publ);
+        assert!(sub.pin_peer().is_ready());
         let n = zulu_bus::iox2::SUBSCRIBER_BUFFER as u64 + 3;
         for seq in 0..n {
             publ.publish(&SensorFrame {
@@ -112,6 +114,7 @@ fn runs_with_different_prefixes_never_cross_deliver() {
         wait_connected(&pub2);
         assert_eq!(pub1.subscriber_count(), 0, "run 1 sees run 2's subscriber");
         assert_eq!(sub2.publisher_count(), 1, "run 2 sees run 1's publisher");
+        assert!(sub2.pin_peer().is_ready());
         pub1.publish(&SensorFrame {
             seq: 1,
             ..Default::default()

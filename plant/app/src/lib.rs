@@ -18,7 +18,7 @@
 pub mod command_check;
 mod run;
 
-pub use run::{run_plant, run_plant_tapped, PlantStats};
+pub use run::{run_plant, run_plant_tapped, ForeignFromFsw, PlantStats};
 
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
 

@@ -2,13 +2,13 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, PeerPin, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeId, NodeState, PlantTruth, SensorFrame};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
 use zulu_runtime::record_types::{record_path, stem, PlantTiming};
-pub use zulu_runtime::stats::PlantStats;
 use zulu_runtime::stats::{write_stats, PLANT_STATS_FILE};
+pub use zulu_runtime::stats::{ForeignFromFsw, PlantStats};
 use zulu_runtime::{
     current_nice, handshake, make_realtime, monotonic_ns, pin_current_thread, poll_lockstep,
     poll_rt, sleep_until_ns, stop_requested, EventLog, HealthReporter, LockstepPace, LoopConfig,
@@ -18,10 +18,6 @@ use zulu_runtime::{
 use crate::command_check::{check_command, Rejection};
 use crate::PlantModel;
 
-fn bus(e: BusError) -> String {
-    e.to_string()
-}
-
 struct Endpoints<N: BusNode> {
     sensors: N::Pub<SensorFrame>,
     /// `None` on a ROS 2 bus: the ROS 2 side publishes truth there, at its rate.
@@ -29,6 +25,75 @@ struct Endpoints<N: BusNode> {
     health: N::Pub<Health>,
     commands: N::Sub<ActuatorCommand>,
     fsw_health: N::Sub<Health>,
+}
+
+impl<N: BusNode> Endpoints<N> {
+    fn foreign(&self) -> ForeignFromFsw {
+        ForeignFromFsw {
+            actuator_command: self.commands.foreign(),
+            fsw_health: self.fsw_health.foreign(),
+        }
+    }
+
+    /// The re-pin rule on both subscriptions (see [`Subscriber::pin_peer`]), for a restarted
+    /// FSW; says each new pin and returns how many there were.
+    fn repin(&mut self, log: &mut EventLog) -> u64 {
+        let pins = [
+            (Topic::ActuatorCommand, self.commands.pin_peer()),
+            (Topic::FswHealth, self.fsw_health.pin_peer()),
+        ];
+        let mut new = 0;
+        for (topic, pin) in pins {
+            if pin == (PeerPin::Pinned { new: true }) {
+                new += 1;
+                log.say(format!(
+                    "plant: {}: the FSW's publisher pinned before is gone; its one successor is pinned (a restarted FSW)",
+                    topic.name()
+                ));
+            }
+        }
+        new
+    }
+}
+
+/// Says, once per topic, that samples of a foreign publisher were dropped.
+fn say_first_foreign(log: &mut EventLog, before: ForeignFromFsw, now: ForeignFromFsw) {
+    for (topic, b, n) in [
+        (
+            Topic::ActuatorCommand,
+            before.actuator_command,
+            now.actuator_command,
+        ),
+        (Topic::FswHealth, before.fsw_health, now.fsw_health),
+    ] {
+        if b == 0 && n > 0 {
+            log.say(format!(
+                "plant: warning: a sample on {} from a publisher other than the FSW's pinned one was dropped (counted in foreign_samples; said once per topic)",
+                topic.name()
+            ));
+        }
+    }
+}
+
+/// Why a handshake could not pin its peer, for the connect-timeout error: empty unless some
+/// topic had two or more publishers (none pinned: the plant cannot tell which is the FSW).
+fn unpinned_why(pins: &[(Topic, PeerPin)]) -> String {
+    let mut why = String::new();
+    for (topic, pin) in pins {
+        if let PeerPin::Unpinned { candidates } = pin {
+            if *candidates > 1 {
+                why.push_str(&format!(
+                    "; {} had {candidates} publishers, so none was pinned (which is the peer cannot be told)",
+                    topic.name()
+                ));
+            }
+        }
+    }
+    why
+}
+
+fn bus(e: BusError) -> String {
+    e.to_string()
 }
 
 /// Flies `model` on `node` until the configured end; records into `out`.
@@ -80,15 +145,23 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             .map_err(bus)?,
         health: node.publisher(Topic::PlantHealth).map_err(bus)?,
     };
-    // Start-up handshake: a frame sent before the FSW subscribes would be lost.
+    // Start-up handshake: a frame sent before the FSW subscribes would be lost, and the FSW's
+    // two publishers are pinned (the only ones obeyed from now on: "Peers" in the zulu_bus
+    // docs).
     let deadline = monotonic_ns() + lc.connect_timeout_ns;
+    let mut pins = (
+        PeerPin::Unpinned { candidates: 0 },
+        PeerPin::Unpinned { candidates: 0 },
+    );
     let connected = handshake(deadline, || {
-        (ep.sensors.subscriber_count() > 0 && ep.commands.publisher_count() > 0).then_some(())
+        pins = (ep.commands.pin_peer(), ep.fsw_health.pin_peer());
+        (ep.sensors.subscriber_count() > 0 && pins.0.is_ready() && pins.1.is_ready()).then_some(())
     });
     if connected.is_none() {
         return Err(format!(
-            "plant: the FSW did not connect within {:.1} s",
-            lc.connect_timeout_ns as f64 * 1e-9
+            "plant: the FSW did not connect within {:.1} s{}",
+            lc.connect_timeout_ns as f64 * 1e-9,
+            unpinned_why(&[(Topic::ActuatorCommand, pins.0), (Topic::FswHealth, pins.1)])
         ));
     }
     let lossless = lc.mode == Mode::Lockstep;
@@ -161,9 +234,11 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
 
         // Wait for the answer to frame k.
         let bus_err = std::cell::RefCell::new(None::<String>);
-        let mut take = |stats: &mut PlantStats| -> Option<ActuatorCommand> {
+        let take = |stats: &mut PlantStats,
+                    commands: &mut N::Sub<ActuatorCommand>|
+         -> Option<ActuatorCommand> {
             loop {
-                let cmd = match ep.commands.try_recv() {
+                let cmd = match commands.try_recv() {
                     Ok(Some(c)) => c,
                     Ok(None) => return None,
                     Err(e) => {
@@ -193,9 +268,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         let answer = match lc.mode {
             Mode::Lockstep => loop {
                 let deadline = monotonic_ns() + lc.watchdog_frame_ns;
-                if let Some(c) =
-                    poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || take(&mut stats))
-                {
+                if let Some(c) = poll_lockstep(lc, deadline, PACED_ANSWER_SPIN_NS, || {
+                    take(&mut stats, &mut ep.commands)
+                }) {
                     break Some(c);
                 }
                 if stop_requested() || bus_err.borrow().is_some() {
@@ -210,7 +285,9 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 if watch.is_lost() {
                     // Lockstep never integrates a frame without its answer (that would make
                     // the flight depend on wall-clock stalls): it says the FSW is lost and
-                    // offers frame k again, so a restarted FSW, which never saw it, picks up.
+                    // offers frame k again, so a restarted FSW, which never saw it, picks up
+                    // (its publishers pinned first, once the dead one's are gone).
+                    stats.peer_repins += ep.repin(&mut log);
                     ep.sensors.publish(&frame).map_err(bus)?;
                     sensor_rec.push(frame);
                 }
@@ -220,7 +297,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                 // (spin, then naps), up to the time the command is due.
                 let spin_until = published_ns + lc.poll_spin_ns;
                 let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
-                    take(&mut stats)
+                    take(&mut stats, &mut ep.commands)
                 });
                 if got.is_none() {
                     if let Some(PeerEvent::Lost { frames }) = watch.check(monotonic_ns()) {
@@ -228,6 +305,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
                             "plant: FSW silent for {frames} frames at t = {:.2} s: holding the last command",
                             frame.stamp.as_secs_f64()
                         ));
+                    }
+                    // A restarted FSW, looked at every peer_timeout_frames frames while the
+                    // FSW is lost (the re-pin reads iceoryx2's node registry).
+                    let every = u64::from(lc.peer_timeout_frames.max(1));
+                    if watch.is_lost() && k.is_multiple_of(every) {
+                        stats.peer_repins += ep.repin(&mut log);
                     }
                 }
                 got
@@ -300,6 +383,12 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
             if let Some(t) = tap.as_mut() {
                 t.health(&h);
             }
+        }
+
+        let foreign = ep.foreign();
+        if foreign != stats.foreign_samples {
+            say_first_foreign(&mut log, stats.foreign_samples, foreign);
+            stats.foreign_samples = foreign;
         }
 
         // Never integrated below ground: the frame is answered and recorded, the flight ends.
@@ -375,6 +464,7 @@ pub fn run_plant_tapped<N: BusNode, M: PlantModel>(
         Ok(_) => None,
         Err(_) => Some(()),
     });
+    stats.foreign_samples = ep.foreign();
 
     log.finish();
     truth_rec.finish().map_err(|e| {

@@ -11,7 +11,8 @@
 //!   the readers take the newest and count what they skipped;
 //! * no history: a late joiner must not act on an old frame;
 //! * [`MAX_PUBLISHERS`] per service (iceoryx2's default is 2): a restarted peer connects while
-//!   the dead one's port is not yet reclaimed, and a test may add a fault-injecting publisher.
+//!   the dead one's port is not yet reclaimed, and a test may add a forging publisher (whose
+//!   samples the pinned subscribers drop and count: "Peers" in the crate docs).
 //!
 //! Start-up: iceoryx2 keeps its node and service descriptions under [`ROOT_DIR`] (tmpfs, not
 //! its default `/tmp/iceoryx2/`), and the peers' simultaneous opening of the same services
@@ -94,6 +95,17 @@ impl Iox2Node {
         state.cleanups as usize
     }
 
+    /// A subscriber that takes every publisher's samples: for monitors and tests that watch
+    /// a topic, never for a loop that acts on what it receives (that is
+    /// [`BusNode::subscriber`], which takes only its pinned peer's).
+    pub fn open_subscriber<M: BusMessage>(
+        &mut self,
+        topic: Topic,
+    ) -> Result<Iox2Subscriber<M>, BusError> {
+        let service = self.service::<M>(topic, "subscriber")?;
+        Iox2Subscriber::new(service, topic, None)
+    }
+
     fn service<M: BusMessage>(
         &self,
         topic: Topic,
@@ -137,8 +149,11 @@ impl BusNode for Iox2Node {
         Iox2Publisher::new(service, topic)
     }
 
+    /// A subscriber that takes only its pinned peer's samples ([`Topic::is_peer_pinned`];
+    /// the ground-command topic's is open): see "Peers" in the crate docs.
     fn subscriber<M: BusMessage>(&mut self, topic: Topic) -> Result<Self::Sub<M>, BusError> {
         let service = self.service::<M>(topic, "subscriber")?;
-        Iox2Subscriber::new(service, topic)
+        let config = topic.is_peer_pinned().then(|| self.node.config().clone());
+        Iox2Subscriber::new(service, topic, config)
     }
 }

@@ -1,14 +1,12 @@
 //! Publishers and subscribers of the ROS 2 transport.
 
-use std::collections::VecDeque;
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::{Duration, Instant};
 
 use ros2_client::dds::{Node, Publisher as RosPublisher, Subscription};
 use ros2_client::WriteError;
 
 use super::matching::{Matches, NodeRef};
-use crate::{BusError, BusMessage, Publisher, Subscriber};
+use crate::{pin_rule, BusError, BusMessage, PeerPin, Publisher, Subscriber};
 use ros2_client::gid::Gid;
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -98,33 +96,34 @@ impl<M: BusMessage> Publisher<M> for Ros2Publisher<M> {
     }
 }
 
-/// How long a sample from a writer no node has declared yet waits for its identity (the
-/// writer's `ros_discovery_info` usually arrives within milliseconds of the match) before it is
-/// counted as foreign and dropped.
-pub const IDENTIFY_TIMEOUT: Duration = Duration::from_secs(2);
-
-/// Samples held while their writer's node is not known yet (preallocated: no allocation in
-/// `try_recv` unless more than this many arrive from unidentified writers).
-const PENDING_CAPACITY: usize = 64;
+/// Most samples one `take` drops as foreign before it returns `None`: a writer flooding the
+/// topic can delay the peer's samples by that much per call, never make the call spin
+/// without end (the caller polls again).
+const FOREIGN_PER_TAKE_MAX: usize = 64;
 
 /// Receives one message type from one ROS 2 topic; never blocks.
 ///
-/// A bus subscriber (from [`crate::BusNode::subscriber`]) accepts samples only from writers of
-/// the node that owns the topic ([`super::topic_source`]: `/zulu/plant` for sensor frames),
-/// known from `ros_discovery_info`: anything another node publishes on the topic (a ground
-/// tool, `ros2 topic pub`) is dropped and counted in [`Ros2Subscriber::foreign`], so it cannot
-/// reach the FSW or the plant. This is by node name, not authentication: a node that claims
-/// the name `/zulu/plant` is believed (DDS Security / SROS2 is the tool against that).
-/// Subscribers from [`super::Ros2Node::ros_subscriber`] take samples from anyone.
+/// A bus subscriber (from [`crate::BusNode::subscriber`]) takes samples only from its pinned
+/// peer, one DDS writer, by its GUID (the writer GUID RustDDS reports with each sample); see
+/// "Peers" in the crate docs. The candidates for the pin are the matched writers that
+/// `ros_discovery_info` places under the topic's owner node ([`super::topic_source`]:
+/// `/zulu/plant` for sensor frames): the node name only narrows who may be pinned (so a
+/// ground tool publishing on the topic from the start does not make the pin ambiguous); once
+/// a writer is pinned, another writer is foreign whatever node name it claims. Everything not
+/// from the pinned writer (a ground tool, `ros2 topic pub`, a node calling itself
+/// `/zulu/plant`) is dropped and counted in [`Ros2Subscriber::foreign`]. Without DDS
+/// Security a writer GUID is not authenticated either: `docs/security.md`.
+/// Subscribers from [`super::Ros2Node::ros_subscriber`] and the ground-command topic's take
+/// samples from anyone.
 pub struct Ros2Subscriber<M: DeserializeOwned + 'static> {
     topic: &'static str,
     inner: Subscription<M>,
     /// Keeps the node (its graph entry) alive while the endpoint is.
     _node: Arc<Mutex<Node>>,
     matches: Arc<Matches>,
+    /// The node whose writers may be pinned; `None`: an open subscriber.
     source: Option<NodeRef>,
-    /// Samples in arrival order not yet delivered (their writer may not be identified yet).
-    pending: VecDeque<(Gid, M, Instant)>,
+    pinned: Option<Gid>,
     foreign: u64,
 }
 
@@ -142,58 +141,60 @@ impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
             _node: node,
             matches,
             source,
-            pending: VecDeque::with_capacity(PENDING_CAPACITY),
+            pinned: None,
             foreign: 0,
         }
     }
 
-    /// The oldest sample not yet taken (from the topic's owner, for a bus subscriber), or
+    /// The oldest sample not yet taken (from the pinned writer, for a bus subscriber), or
     /// `None` right now.
     pub fn take(&mut self) -> Result<Option<M>, BusError> {
-        let Some(source) = self.source else {
-            return self
-                .inner
-                .take()
-                .map(|sample| sample.map(|(msg, _info)| msg))
-                .map_err(|e| BusError::Receive {
-                    topic: self.topic,
-                    reason: e.to_string(),
-                });
-        };
-        loop {
-            match self.inner.take() {
-                Ok(Some((msg, info))) => {
-                    self.pending
-                        .push_back((info.publisher_gid(), msg, Instant::now()))
-                }
-                Ok(None) => break,
+        for _ in 0..=FOREIGN_PER_TAKE_MAX {
+            let (msg, info) = match self.inner.take() {
+                Ok(Some(sample)) => sample,
+                Ok(None) => return Ok(None),
                 Err(e) => {
                     return Err(BusError::Receive {
                         topic: self.topic,
                         reason: e.to_string(),
                     })
                 }
+            };
+            if self.source.is_none() || Some(info.publisher_gid()) == self.pinned {
+                return Ok(Some(msg));
             }
-        }
-        // The oldest sample from the owner goes out; samples of another node are dropped;
-        // samples of a writer nobody has declared yet wait (without holding up the owner's:
-        // order matters within one writer, and all samples of one writer share its state).
-        let mut i = 0;
-        while let Some((writer, _, arrived)) = self.pending.get(i) {
-            match self.matches.writer_is_from(*writer, source) {
-                Some(true) => return Ok(self.pending.remove(i).map(|(_, msg, _)| msg)),
-                None if arrived.elapsed() < IDENTIFY_TIMEOUT => i += 1,
-                Some(false) | None => {
-                    self.pending.remove(i);
-                    self.foreign += 1;
-                }
-            }
+            self.foreign += 1;
         }
         Ok(None)
     }
 
-    /// Samples dropped because another node than the topic's owner published them (or their
-    /// writer stayed unidentified for [`IDENTIFY_TIMEOUT`]).
+    /// Applies the pinning rule (see "Peers" in the crate docs): the pinned writer is gone
+    /// once DDS discovery no longer matches it (lost writer or participant: a participant
+    /// killed without saying goodbye goes only when its lease expires).
+    pub fn pin_peer(&mut self) -> PeerPin {
+        let Some(source) = self.source else {
+            return PeerPin::Open;
+        };
+        let facts = self
+            .matches
+            .pin_facts(self.inner.guid(), self.pinned, source);
+        let (pinned, state) = pin_rule(
+            self.pinned,
+            !facts.pinned_matched,
+            facts.candidates,
+            facts.first_candidate,
+        );
+        self.pinned = pinned;
+        state
+    }
+
+    /// The pinned writer, if any.
+    pub fn pinned_writer(&self) -> Option<Gid> {
+        self.pinned
+    }
+
+    /// Samples dropped because a writer other than the pinned one sent them (or none was
+    /// pinned yet).
     pub fn foreign(&self) -> u64 {
         self.foreign
     }
@@ -204,8 +205,7 @@ impl<M: DeserializeOwned + 'static> Ros2Subscriber<M> {
     }
 
     /// Remote publishers matched right now (same topic and type, compatible QoS); for a bus
-    /// subscriber only those of the topic's owner, so a start-up handshake on this count
-    /// waits until the owner is identified and its samples will be accepted.
+    /// subscriber only those of the topic's owner node (the candidates for the pin).
     pub fn matched_publishers(&self) -> usize {
         match self.source {
             Some(source) => self.matches.writers_of_from(self.inner.guid(), source),
@@ -221,5 +221,13 @@ impl<M: BusMessage> Subscriber<M> for Ros2Subscriber<M> {
 
     fn publisher_count(&self) -> usize {
         self.matched_publishers()
+    }
+
+    fn pin_peer(&mut self) -> PeerPin {
+        Ros2Subscriber::pin_peer(self)
+    }
+
+    fn foreign(&self) -> u64 {
+        Ros2Subscriber::foreign(self)
     }
 }

@@ -10,8 +10,9 @@
 //! [`POLL_PERIOD`] of the node and its last endpoint being dropped.
 //!
 //! The same thread reads `ros_discovery_info` (which ROS 2 node owns which writer, published by
-//! every rmw and by ros2-client), so a bus subscriber can accept samples only from the node that
-//! owns its topic (`/zulu/plant` for sensor frames) and count the rest as foreign.
+//! every rmw and by ros2-client), so a bus subscriber pins only a writer of the node that owns
+//! its topic (`/zulu/plant` for sensor frames); after the pin it takes the pinned writer's
+//! samples alone, by GUID, and counts the rest as foreign.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::{Arc, Mutex, Weak};
@@ -50,6 +51,13 @@ pub(crate) type NodeRef = (&'static str, &'static str);
 /// How often the thread checks whether its node is gone (it wakes at once on events).
 pub(crate) const POLL_PERIOD: Duration = Duration::from_millis(100);
 
+/// See [`Matches::pin_facts`].
+pub(crate) struct PinFacts {
+    pub(crate) pinned_matched: bool,
+    pub(crate) candidates: usize,
+    pub(crate) first_candidate: Option<Gid>,
+}
+
 /// Remote endpoints matched to each local one, by GUID.
 #[derive(Default)]
 pub(crate) struct Matches {
@@ -81,6 +89,28 @@ impl Matches {
             .into_iter()
             .filter(|w| self.writer_is_from(Gid::from(*w), source) == Some(true))
             .count()
+    }
+
+    /// What the pinning rule needs for the local reader `reader`: whether `pinned` is still
+    /// matched, and the matched writers of node `source` other than it (how many, the first).
+    pub(crate) fn pin_facts(&self, reader: GUID, pinned: Option<Gid>, source: NodeRef) -> PinFacts {
+        let writers: Vec<Gid> = lock(&self.writers_of)
+            .get(&reader)
+            .map_or(Vec::new(), |s| s.iter().map(|w| Gid::from(*w)).collect());
+        let mut facts = PinFacts {
+            pinned_matched: false,
+            candidates: 0,
+            first_candidate: None,
+        };
+        for w in writers {
+            if Some(w) == pinned {
+                facts.pinned_matched = true;
+            } else if self.writer_is_from(w, source) == Some(true) {
+                facts.candidates += 1;
+                facts.first_candidate = facts.first_candidate.or(Some(w));
+            }
+        }
+        facts
     }
 
     /// Whether `writer` belongs to node `source`: `None` while no participant has declared it.

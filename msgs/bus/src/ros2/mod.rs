@@ -23,8 +23,9 @@
 //! let mut node = Ros2Node::open(Ros2Config::new("plant"))?;
 //! let mut frames = node.publisher::<SensorFrame>(Topic::SensorFrame)?;
 //! let mut commands = node.subscriber::<ActuatorCommand>(Topic::ActuatorCommand)?;
-//! // Handshake: volatile QoS, so a sample sent before the reader matched is lost.
-//! while frames.subscriber_count() == 0 || commands.publisher_count() == 0 {
+//! // Handshake: volatile QoS, so a sample sent before the reader matched is lost; the
+//! // subscriber takes nothing until it has pinned the FSW's writer.
+//! while frames.subscriber_count() == 0 || !commands.pin_peer().is_ready() {
 //!     std::thread::sleep(std::time::Duration::from_millis(10));
 //! }
 //! frames.publish(&SensorFrame::default())?;
@@ -54,14 +55,17 @@
 //!   ros2-client's `Spinner` is deliberately not run: it would add a `/clock` reader of the
 //!   wrong type (`builtin_interfaces/msg/Time`) to every node's graph entry.
 //!
-//! # Only the owner's samples
-//! A subscriber from [`crate::BusNode::subscriber`] takes samples only from the node that owns
-//! the topic ([`topic_source`]: `/zulu/plant` publishes `sensor_frame`, `plant_truth`,
-//! `plant/health`; `/zulu/fsw` the rest), identified from `ros_discovery_info`; samples another
-//! node publishes there are dropped and counted ([`Ros2Subscriber::foreign`]), so ROS 2 tools
-//! stay read-only. `publisher_count()` counts only the owner's writers, so a start-up handshake
-//! on it also waits for the owner to be identified. So a process opened with node name `fsw`
-//! must be the one publishing the FSW's topics (as the `fsw` binary is).
+//! # Only the pinned writer's samples
+//! A subscriber from [`crate::BusNode::subscriber`] takes samples only from its pinned peer, one
+//! DDS writer identified by its GUID ("Peers" in the crate docs). The writer pinned is the one
+//! matched writer that `ros_discovery_info` places under the node that owns the topic
+//! ([`topic_source`]: `/zulu/plant` publishes `sensor_frame`, `plant_truth`, `plant/health`;
+//! `/zulu/fsw` the rest); after the pin, samples of every other writer are dropped and counted
+//! ([`Ros2Subscriber::foreign`]), whatever node name it claims, so ROS 2 tools stay read-only
+//! and a node that calls itself `/zulu/plant` later is not obeyed. `publisher_count()` counts
+//! only the owner's writers (the candidates). So a process opened with node name `fsw` must
+//! be the one publishing the FSW's topics (as the `fsw` binary is). Without DDS Security a
+//! GUID can be forged on the network: `docs/security.md`.
 //!
 //! # Isolation
 //! Each run (and each test) uses its own DDS domain id; two runs in one domain cross-deliver.
@@ -75,7 +79,7 @@ mod qos;
 pub mod standard;
 
 pub use config::{Ros2Config, MAX_DOMAIN_ID, ROS_DOMAIN_ID_ENV};
-pub use endpoint::{Ros2Publisher, Ros2Subscriber, IDENTIFY_TIMEOUT};
+pub use endpoint::{Ros2Publisher, Ros2Subscriber};
 pub use node::{topic_path, topic_source, Ros2Node, NAMESPACE};
 pub use qos::{bus_qos, HISTORY_DEPTH};
 pub use standard::RosType;

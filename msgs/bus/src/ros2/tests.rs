@@ -14,14 +14,14 @@ use super::standard::{
     Vector3Stamped,
 };
 use super::*;
-use crate::{BusMessage, BusNode, Publisher, Subscriber, Topic};
+use crate::{BusMessage, BusNode, PeerPin, Publisher, Subscriber, Topic};
 
-/// A domain id for test `index` (0..12) of this test process: tests of one process differ by
+/// A domain id for test `index` (0..16) of this test process: tests of one process differ by
 /// index, concurrent test processes (parallel `cargo test` of several crates) by their pid.
 /// Range 10..=201, below the pytest suite's 210..=232.
 fn test_domain(index: u16) -> u16 {
-    assert!(index < 12);
-    10 + (std::process::id() % 16) as u16 * 12 + index
+    assert!(index < 16);
+    10 + (std::process::id() % 12) as u16 * 16 + index
 }
 
 /// `T::default()` with every number replaced by a distinct value (counter-based, small enough
@@ -87,7 +87,7 @@ fn bus_round_trip<M: BusMessage + PartialEq>(domain: u16, topic: Topic) {
     let mut tx = tx_node.publisher::<M>(topic).unwrap();
     let mut rx = rx_node.subscriber::<M>(topic).unwrap();
     wait_for(&format!("{topic:?} to match"), DISCOVERY_TIMEOUT, || {
-        tx.subscriber_count() > 0 && rx.publisher_count() > 0
+        tx.subscriber_count() > 0 && rx.pin_peer().is_ready()
     });
     let sent: Vec<M> = (0..3).map(|i| distinct::<M>(i * 1000)).collect();
     assert_ne!(sent[0], M::default());
@@ -151,7 +151,7 @@ fn domains_isolate_runs() {
     let mut rx_same = c.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
     // Once the same-domain reader has matched, discovery has run; the other domain's must not.
     wait_for("same-domain match", DISCOVERY_TIMEOUT, || {
-        rx_same.publisher_count() > 0
+        rx_same.pin_peer().is_ready()
     });
     wait_for("writer sees the reader", DISCOVERY_TIMEOUT, || {
         tx.subscriber_count() > 0
@@ -161,6 +161,7 @@ fn domains_isolate_runs() {
         rx_same.try_recv().unwrap().is_some()
     });
     assert_eq!(rx_other.publisher_count(), 0);
+    assert_eq!(rx_other.pin_peer(), PeerPin::Unpinned { candidates: 0 });
     assert_eq!(tx.subscriber_count(), 1);
     assert_eq!(rx_other.try_recv().unwrap(), None);
 }
@@ -312,9 +313,9 @@ fn lockstep_ping_pong_never_fills_the_window() {
         .unwrap();
     wait_for("both topics to match", DISCOVERY_TIMEOUT, || {
         frames.subscriber_count() > 0
-            && frames_in.publisher_count() > 0
+            && frames_in.pin_peer().is_ready()
             && cmds.subscriber_count() > 0
-            && cmds_in.publisher_count() > 0
+            && cmds_in.pin_peer().is_ready()
     });
     for k in 0..2000u64 {
         let frame = SensorFrame {
@@ -345,11 +346,12 @@ fn lockstep_ping_pong_never_fills_the_window() {
     assert_eq!((frames.dropped(), cmds.dropped()), (0, 0));
 }
 
-/// Another node publishing on a bus topic (a ground tool, `ros2 topic pub`) cannot reach the
-/// subscriber: its samples are dropped and counted, the owner's still arrive in order, and the
-/// handshake count only counts the owner.
+/// Another node publishing on a bus topic from the start (a ground tool, `ros2 topic pub`) is
+/// no candidate for the pin, and after the pin no writer but the pinned one reaches the
+/// subscriber, a later node that calls itself `/zulu/plant` included: their samples are
+/// dropped and counted, the plant's still arrive in order.
 #[test]
-fn bus_subscribers_take_only_the_topic_owners_samples() {
+fn bus_subscribers_take_only_the_pinned_writers_samples() {
     let domain = test_domain(10);
     let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
     let mut intruder = Ros2Node::open(Ros2Config::new("ground").with_domain_id(domain)).unwrap();
@@ -360,9 +362,10 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
     wait_for("the intruder to match", DISCOVERY_TIMEOUT, || {
         forged.subscriber_count() > 0
     });
-    // Matched, but not the owner: it does not count for the handshake.
+    // Matched, but not under the owner's name: no candidate.
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(rx.publisher_count(), 0);
+    assert_eq!(rx.pin_peer(), PeerPin::Unpinned { candidates: 0 });
     let bogus = SensorFrame {
         seq: 1_000_000_000,
         ..SensorFrame::default()
@@ -371,13 +374,27 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
 
     let mut plant = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
     let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+    wait_for("the plant's writer pinned", DISCOVERY_TIMEOUT, || {
+        rx.pin_peer().is_ready() && tx.subscriber_count() > 0
+    });
+    let pinned = rx.pinned_writer();
+    assert!(pinned.is_some());
+    // A node that merely names itself /zulu/plant, after the pin.
+    let mut impostor_node =
+        Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+    let mut impostor = impostor_node
+        .publisher::<SensorFrame>(Topic::SensorFrame)
+        .unwrap();
     wait_for(
-        "the plant to be the one publisher counted",
+        "the impostor identified as /zulu/plant",
         DISCOVERY_TIMEOUT,
-        || rx.publisher_count() == 1 && tx.subscriber_count() > 0,
+        || rx.publisher_count() == 2 && impostor.subscriber_count() > 0,
     );
+    assert_eq!(rx.pin_peer(), PeerPin::Pinned { new: false });
+    assert_eq!(rx.pinned_writer(), pinned, "a live pinned writer is kept");
     let mut got = Vec::new();
     for k in 0..5u64 {
+        impostor.publish(&SensorFrame { seq: k, ..bogus }).unwrap();
         tx.publish(&SensorFrame {
             seq: k,
             ..SensorFrame::default()
@@ -387,13 +404,76 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
     }
     wait_for("5 frames from the plant", DISCOVERY_TIMEOUT, || {
         while let Some(m) = rx.try_recv().unwrap() {
-            got.push(m.seq);
+            got.push(m);
         }
-        got.len() >= 5 && rx.foreign() >= 6
+        got.len() >= 5 && rx.foreign() >= 11
     });
-    assert_eq!(got, vec![0, 1, 2, 3, 4]);
-    assert_eq!(rx.foreign(), 6, "the six forged frames are counted");
-    assert_eq!(rx.publisher_count(), 1);
+    assert_eq!(
+        got.iter().map(|m| m.seq).collect::<Vec<_>>(),
+        vec![0, 1, 2, 3, 4]
+    );
+    assert!(got.iter().all(|m| m.nav_alt_ft == 0.0 && m.seq < 5));
+    assert_eq!(
+        rx.foreign(),
+        11,
+        "the first forged frame, five more and the impostor's five"
+    );
+}
+
+/// Two writers under the owner's name at the first pin: none is pinned (no guess) until one
+/// is left; then that one, and after it has gone (its node closed) the one new writer is
+/// pinned at the next pin.
+#[test]
+fn the_pin_needs_one_candidate_and_a_gone_writer_is_replaced() {
+    let domain = test_domain(12);
+    let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut rx = fsw.subscriber::<Health>(Topic::PlantHealth).unwrap();
+    let open_plant = || {
+        let mut n = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+        let p = n.publisher::<Health>(Topic::PlantHealth).unwrap();
+        (n, p)
+    };
+    let (a_node, a) = open_plant();
+    let (b_node, mut b) = open_plant();
+    wait_for("two plant writers identified", DISCOVERY_TIMEOUT, || {
+        rx.publisher_count() == 2
+    });
+    assert_eq!(rx.pin_peer(), PeerPin::Unpinned { candidates: 2 });
+    drop((a, a_node));
+    wait_for("one plant writer left pinned", DISCOVERY_TIMEOUT, || {
+        rx.pin_peer() == PeerPin::Pinned { new: true }
+    });
+    wait_for("b sees the reader", DISCOVERY_TIMEOUT, || {
+        b.subscriber_count() > 0
+    });
+    let beat = |seq| Health {
+        seq,
+        ..Health::default()
+    };
+    b.publish(&beat(1)).unwrap();
+    let mut got = None;
+    wait_for("b's heartbeat", DISCOVERY_TIMEOUT, || {
+        got = rx.try_recv().unwrap();
+        got.is_some()
+    });
+    assert_eq!(got, Some(beat(1)));
+    drop((b, b_node));
+    let (_c_node, mut c) = open_plant();
+    wait_for(
+        "the new writer pinned in b's place",
+        DISCOVERY_TIMEOUT,
+        || rx.pin_peer() == PeerPin::Pinned { new: true },
+    );
+    wait_for("c sees the reader", DISCOVERY_TIMEOUT, || {
+        c.subscriber_count() > 0
+    });
+    c.publish(&beat(2)).unwrap();
+    let mut got = None;
+    wait_for("c's heartbeat", DISCOVERY_TIMEOUT, || {
+        got = rx.try_recv().unwrap();
+        got.is_some()
+    });
+    assert_eq!(got, Some(beat(2)));
 }
 
 /// The ground-command topic is the one a foreign node publishes by design: the FSW's
@@ -413,6 +493,7 @@ fn ground_commands_come_from_a_foreign_node() {
     wait_for("the ground station to match", DISCOVERY_TIMEOUT, || {
         tx.subscriber_count() > 0 && rx.publisher_count() > 0
     });
+    assert_eq!(rx.pin_peer(), PeerPin::Open);
     let sent: Vec<GroundCommand> = (0..3).map(|i| distinct::<GroundCommand>(i * 100)).collect();
     for m in &sent {
         tx.publish(m).unwrap();
