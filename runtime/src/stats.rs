@@ -46,6 +46,10 @@ pub struct FswStats {
     pub monitor_dropped: u64,
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
+    /// Real time: frames whose seq names a frame the plant cannot have sent yet by the shared
+    /// clock (its release is still to come): refused before anything of them is used (the
+    /// FSW's `frame_slot`).
+    pub frames_ahead_of_clock: u64,
     /// Samples dropped because a publisher other than the plant's pinned one sent them (or
     /// before the pin), per topic ("Peers" in the zulu_bus docs).
     pub foreign_samples: ForeignFromPlant,

@@ -868,3 +868,76 @@ fn a_command_the_step_refuses_is_counted_and_held_not_fatal() {
     assert_eq!(fs.frames_stepped, 100);
     assert!(ps.end_reason.contains("duration"), "{}", ps.end_reason);
 }
+
+/// [`ToyPlant`] that, at frame `at`, also sends through its own (pinned) sensor publisher two
+/// frames numbered far ahead of the clock: seq 2^64-1, and one a million frames (2.8 h) on.
+struct FarAhead {
+    toy: ToyPlant,
+    made: Made,
+    at: u64,
+}
+
+impl PlantModel for FarAhead {
+    fn time_s(&self) -> f64 {
+        self.toy.time_s()
+    }
+    fn sensors(&self) -> SensorFrame {
+        self.toy.sensors()
+    }
+    fn truth(&self) -> PlantTruth {
+        self.toy.truth()
+    }
+    fn step_frame(&mut self, cmd: &ActuatorCommand) -> Result<(), String> {
+        if self.toy.k == self.at {
+            let p = self.made.publisher::<SensorFrame>(Topic::SensorFrame);
+            for seq in [u64::MAX, self.toy.k + 1_000_000] {
+                let mut f = self.toy.sensors();
+                f.seq = seq;
+                p.borrow_mut().publish(&f).unwrap();
+            }
+        }
+        self.toy.step_frame(cmd)
+    }
+}
+
+/// Real time: a frame numbered far ahead is refused before its seq is used (counted in
+/// `frames_ahead_of_clock`): the FSW's schedule stays on the clock and it goes on answering
+/// the plant's frames to the end. Used first, the seq would have moved the next release
+/// hours away (the FSW asleep, the flight never ending: the guard fails the test).
+#[test]
+fn a_realtime_frame_numbered_far_ahead_is_refused_and_never_moves_the_schedule() {
+    let done = hang_guard("a_realtime_frame_numbered_far_ahead", 120);
+    let frames = 150;
+    let lc = loop_config_with(frames, &["run.mode=realtime".to_string()]);
+    assert_eq!(lc.mode, Mode::Realtime);
+    let toy = ToyPlant {
+        k: 0,
+        dt: 0.01,
+        alt_ft: 1000.0,
+        vel_ft_s: 0.0,
+    };
+    let (out, ps, fs) = fly_models(
+        "rt_far_ahead",
+        lc,
+        |_| EchoFsw {
+            tlm: FswTelemetry::default(),
+            faults_at: None,
+            lost: 0,
+        },
+        |made| FarAhead { toy, made, at: 30 },
+    );
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    assert_eq!(fs.frames_ahead_of_clock, 2, "{fs:?}");
+    assert_eq!(fs.end_reason, "plant finished the flight");
+    assert_eq!(ps.frames, frames);
+    // Frames after the refused ones were answered (a loaded machine may miss a few).
+    let rec = Table::read(&out.join("fsw_record.csv")).unwrap();
+    let cseq = rec.col("command.seq").unwrap();
+    let last = rec.rows.iter().map(|r| r[cseq] as u64).max().unwrap();
+    assert!(last >= frames - 20, "last frame answered: {last}");
+    assert!(
+        rec.rows.iter().all(|r| (r[cseq] as u64) < frames),
+        "only the plant's frames were answered"
+    );
+    let _ = std::fs::remove_dir_all(out);
+}

@@ -5,8 +5,9 @@
 //!   (busy-poll, pinned), and answers it; nothing else paces it.
 //! * Real time: an absolute-time periodic loop on CLOCK_MONOTONIC (`clock_nanosleep`,
 //!   `TIMER_ABSTIME`), pinned, SCHED_FIFO + mlockall when permitted; each cycle takes the
-//!   newest sensor frame without blocking (older ones are counted as skipped) and measures
-//!   its release jitter, compute time and overrun.
+//!   newest sensor frame without blocking (older ones are counted as skipped, and one
+//!   numbered beyond what the clock says the plant has released is refused and counted:
+//!   [`frame_slot`]) and measures its release jitter, compute time and overrun.
 //!
 //! The loop never blocks on recording or telemetry: records go through a bounded lock-free
 //! SPSC queue (rtrb) to a non-real-time writer thread; a full queue drops and counts
@@ -23,7 +24,7 @@ pub use ground::{
     GROUND_QUEUE_CAPACITY,
 };
 pub use reoffer::{Reoffers, ANSWERS_AGAIN_MAX};
-pub use run::{run_fsw, run_fsw_tapped, ForeignFromPlant, FswStats};
+pub use run::{frame_slot, run_fsw, run_fsw_tapped, ForeignFromPlant, FrameSlot, FswStats};
 
 use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 
@@ -31,7 +32,11 @@ use zulu_msgs::{ActuatorCommand, FswTelemetry, GroundCommand, SensorFrame};
 pub trait FlightComputer {
     /// One control cycle on one sensor frame.
     fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand;
-    /// The telemetry snapshot after the last cycle.
+    /// The telemetry snapshot after the last cycle. The loop uses a frame's `seq` and
+    /// `stamp` (its health reports, logs, the test stall) only once the flight computer has
+    /// validated the frame: when `frames_accepted` went up in its `step`, the `seq` and
+    /// `stamp` here (the last accepted frame's). In real time the `seq` that chooses the frame
+    /// and moves the schedule is checked first against the clock ([`frame_slot`]).
     fn telemetry(&self) -> FswTelemetry;
     /// The plant went silent: enter safe mode.
     fn peer_lost(&mut self);

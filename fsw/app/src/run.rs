@@ -188,7 +188,7 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                                 if watch.heard(monotonic_ns()) == Some(PeerEvent::Recovered) {
                                     log.say(format!(
                                         "fsw: plant back at t = {:.2} s",
-                                        f.stamp.as_secs_f64()
+                                        last_stamp.as_secs_f64()
                                     ));
                                 }
                                 published.check(
@@ -229,16 +229,24 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 let got = poll_rt(spin_until, lc.command_due_ns(k), RT_PEER_NAP_NS, || {
                     // Frame k or newer, the newest; older ones are skipped and counted: a
                     // frame before k was due back at the plant before this release, so
-                    // answering it would only be a late command.
+                    // answering it would only be a late command. Each seq is first checked
+                    // against the clock (frame_slot): one the plant cannot have sent yet is
+                    // refused and counted, never chosen, never scheduled by.
+                    let now_ns = monotonic_ns();
                     let mut latest = None;
                     loop {
                         match sensors.try_recv() {
-                            Ok(Some(f)) if f.seq < k => stats.frames_skipped += 1,
                             Ok(Some(f)) => {
-                                if latest.is_some() {
-                                    stats.frames_skipped += 1;
+                                match frame_slot(f.seq, k, now_ns, lc.epoch_ns, lc.frame_ns) {
+                                    FrameSlot::Late => stats.frames_skipped += 1,
+                                    FrameSlot::AheadOfClock => stats.frames_ahead_of_clock += 1,
+                                    FrameSlot::Due => {
+                                        if latest.is_some() {
+                                            stats.frames_skipped += 1;
+                                        }
+                                        latest = Some(f);
+                                    }
                                 }
-                                latest = Some(f);
                             }
                             Ok(None) => return latest.map(Ok),
                             Err(e) => return Some(Err(e.to_string())),
@@ -257,18 +265,35 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
         let mut step_ns = 0;
         let mut deadline_miss = false;
         let mut had_frame = false;
+        let mut answered_seq = last_seq;
         match wake {
             Some(Wake::PlantFinished) => break "plant finished the flight".to_string(),
             Some(Wake::Frame(frame)) => {
                 had_frame = true;
                 let taken_ns = monotonic_ns();
-                if watch.heard(taken_ns) == Some(PeerEvent::Recovered) {
+                let heard = watch.heard(taken_ns);
+                let timed = lc.mode == Mode::Realtime;
+                let step_start_ns = if timed { monotonic_ns() } else { 0 };
+                let accepted_before = fc.telemetry().frames_accepted;
+                let cmd = fc.step(&frame);
+                reoffers.stepped(frame, cmd);
+                if timed {
+                    step_ns = monotonic_ns() - step_start_ns;
+                }
+                // The frame's seq and stamp are used from here on only as the flight
+                // software validated them: the last accepted frame's, from its telemetry.
+                let validated = fc.telemetry();
+                if validated.frames_accepted != accepted_before {
+                    last_seq = validated.seq;
+                    last_stamp = validated.stamp;
+                }
+                if heard == Some(PeerEvent::Recovered) {
                     log.say(format!(
                         "fsw: plant back at t = {:.2} s",
-                        frame.stamp.as_secs_f64()
+                        last_stamp.as_secs_f64()
                     ));
                 }
-                if stall_pending && frame.stamp.as_secs_f64() >= lc.inject_stall_at_s {
+                if stall_pending && last_stamp.as_secs_f64() >= lc.inject_stall_at_s {
                     stall_pending = false;
                     log.say(format!(
                         "fsw: injecting a {:.1} ms stall (test key timing.inject_stall_ms)",
@@ -279,19 +304,15 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                         std::hint::spin_loop();
                     }
                 }
-                let timed = lc.mode == Mode::Realtime;
-                let step_start_ns = if timed { monotonic_ns() } else { 0 };
-                let cmd = fc.step(&frame);
-                reoffers.stepped(frame, cmd);
-                if timed {
-                    step_ns = monotonic_ns() - step_start_ns;
-                }
                 let sent = commands.publish(&cmd);
                 let sent_ns = monotonic_ns();
+                // Real time: the frame answered is frame k or a newer one the clock says was
+                // released (frame_slot checked it when it was taken).
+                answered_seq = frame.seq;
                 if lc.mode == Mode::Lockstep {
                     sent.map_err(bus)?;
                 } else if !published.check("command", sent, &mut log)
-                    || sent_ns > lc.command_due_ns(frame.seq)
+                    || sent_ns > lc.command_due_ns(answered_seq)
                 {
                     deadline_miss = true;
                     stats.deadline_misses += 1;
@@ -299,8 +320,6 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 compute_ns = sent_ns - taken_ns;
                 stats.frames_stepped += 1;
                 stats.max_cycle_time_ns = stats.max_cycle_time_ns.max(compute_ns);
-                last_seq = frame.seq;
-                last_stamp = frame.stamp;
                 let mut tlm = fc.telemetry();
                 tlm.cycle_time_ns = compute_ns;
                 tlm.max_cycle_time_ns = stats.max_cycle_time_ns;
@@ -399,16 +418,17 @@ pub fn run_fsw_tapped<N: BusNode, F: FlightComputer>(
                 next_k = k + ((end_ns - release_ns) / lc.frame_ns).max(1);
             }
             // A cycle that answered a newer frame than its own (it woke late) has done that
-            // frame's cycle too: the next one waits for the frame after it.
+            // frame's cycle too: the next one waits for the frame after it. That frame was
+            // released by the clock (frame_slot), so the schedule never runs ahead of it.
             if had_frame {
-                next_k = next_k.max(last_seq + 1);
+                next_k = next_k.max(answered_seq.saturating_add(1));
             }
             // Every release that gets no cycle of its own is counted, never silent.
             stats.missed_releases += next_k - k - 1;
         }
         if let Some(t) = timing_rec.as_mut() {
             t.push(FswTiming {
-                seq: last_seq,
+                seq: answered_seq,
                 release_jitter_ns: woke_ns.saturating_sub(release_ns),
                 compute_ns,
                 step_ns,
@@ -510,10 +530,102 @@ pub(crate) fn unpinned_why(pins: &[(Topic, PeerPin)]) -> String {
     why
 }
 
+/// Where a real-time sensor frame's `seq` stands, checked before the seq is used for
+/// anything (choosing the frame, its deadline, the next release): the plant publishes frame
+/// `j` at its release `epoch + j frame` on the shared CLOCK_MONOTONIC, never before.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameSlot {
+    /// Before cycle `k`'s frame: its command was due before this release (skipped).
+    Late,
+    /// Frame `k`, or a newer one already released (a cycle that woke late answers it).
+    Due,
+    /// A frame whose release is still to come: no plant can have sent it (refused). A seq
+    /// far ahead would otherwise move the FSW's schedule that far.
+    AheadOfClock,
+}
+
+/// The [`FrameSlot`] of a frame numbered `seq` seen at `now_ns` by cycle `k`, with frame 0
+/// released at `epoch_ns` and frames `frame_ns` apart. Pure; never overflows.
+///
+/// ```
+/// use zulu_fsw_app::{frame_slot, FrameSlot};
+/// let (epoch, frame) = (1_000, 10);
+/// assert_eq!(frame_slot(5, 5, 1_055, epoch, frame), FrameSlot::Due);
+/// assert_eq!(frame_slot(6, 5, 1_055, epoch, frame), FrameSlot::AheadOfClock);
+/// assert_eq!(frame_slot(u64::MAX, 5, 1_055, epoch, frame), FrameSlot::AheadOfClock);
+/// assert_eq!(frame_slot(4, 5, 1_055, epoch, frame), FrameSlot::Late);
+/// ```
+pub fn frame_slot(seq: u64, k: u64, now_ns: u64, epoch_ns: u64, frame_ns: u64) -> FrameSlot {
+    if seq < k {
+        return FrameSlot::Late;
+    }
+    // The newest frame released by now; none before the epoch.
+    let released = now_ns
+        .checked_sub(epoch_ns)
+        .map(|since| since / frame_ns.max(1));
+    match released {
+        Some(newest) if seq <= newest => FrameSlot::Due,
+        _ => FrameSlot::AheadOfClock,
+    }
+}
+
 fn rejected_total(t: &FswTelemetry) -> u64 {
     t.rejected_non_finite
         + t.rejected_out_of_range
         + t.rejected_duplicate
         + t.rejected_out_of_order
         + t.rejected_stale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{frame_slot, FrameSlot};
+
+    const EPOCH_NS: u64 = 5_000_000_000;
+    const FRAME_NS: u64 = 10_000_000;
+
+    #[test]
+    fn a_frame_is_due_from_its_release_and_ahead_of_the_clock_before() {
+        let release = |j: u64| EPOCH_NS + j * FRAME_NS;
+        assert_eq!(
+            frame_slot(7, 7, release(7), EPOCH_NS, FRAME_NS),
+            FrameSlot::Due
+        );
+        assert_eq!(
+            frame_slot(7, 7, release(7) - 1, EPOCH_NS, FRAME_NS),
+            FrameSlot::AheadOfClock,
+            "one ns before its release no plant has sent it"
+        );
+        // Cycle 7 woke late: frame 9 is released and due, frame 10 not yet.
+        let now = release(9) + 1;
+        assert_eq!(frame_slot(9, 7, now, EPOCH_NS, FRAME_NS), FrameSlot::Due);
+        assert_eq!(
+            frame_slot(10, 7, now, EPOCH_NS, FRAME_NS),
+            FrameSlot::AheadOfClock
+        );
+        assert_eq!(frame_slot(6, 7, now, EPOCH_NS, FRAME_NS), FrameSlot::Late);
+    }
+
+    #[test]
+    fn far_ahead_and_before_the_epoch_nothing_is_due_and_nothing_overflows() {
+        let now = EPOCH_NS + 100 * FRAME_NS;
+        for seq in [u64::MAX, u64::MAX / FRAME_NS + 1, 1 << 40, 101] {
+            assert_eq!(
+                frame_slot(seq, 3, now, EPOCH_NS, FRAME_NS),
+                FrameSlot::AheadOfClock,
+                "{seq}"
+            );
+        }
+        // At the end of time (u64 ns) the newest frame released is still finite.
+        assert_eq!(
+            frame_slot(u64::MAX, 3, u64::MAX, EPOCH_NS, FRAME_NS),
+            FrameSlot::AheadOfClock
+        );
+        assert_eq!(
+            frame_slot(0, 0, EPOCH_NS - 1, EPOCH_NS, FRAME_NS),
+            FrameSlot::AheadOfClock,
+            "before frame 0's release"
+        );
+        assert_eq!(frame_slot(0, 0, EPOCH_NS, EPOCH_NS, 0), FrameSlot::Due);
+    }
 }
