@@ -194,6 +194,33 @@ pub fn end_reason(
 /// The FSW's end reason when the plant ended the flight (fsw/app/src/run.rs).
 const FSW_PLANT_FINISHED: &str = "plant finished the flight";
 
+/// A warning when either process dropped samples of a foreign publisher (one other than its
+/// pinned peer: "Peers" in the zulu_bus docs), with the count per process and topic. Not a
+/// failure: such samples were never obeyed, so the flight is the flight; someone else did
+/// publish on the run's bus.
+pub fn foreign_note(plant: Option<&PlantStats>, fsw: Option<&FswStats>) -> Option<String> {
+    let mut counts = Vec::new();
+    if let Some(f) = fsw {
+        counts.push(("fsw sensor_frame", f.foreign_samples.sensor_frame));
+        counts.push(("fsw plant_health", f.foreign_samples.plant_health));
+    }
+    if let Some(p) = plant {
+        counts.push(("plant actuator_command", p.foreign_samples.actuator_command));
+        counts.push(("plant fsw_health", p.foreign_samples.fsw_health));
+    }
+    let parts: Vec<String> = counts
+        .into_iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(what, n)| format!("{what} {n}"))
+        .collect();
+    (!parts.is_empty()).then(|| {
+        format!(
+            "zulu: warning: samples from publishers other than the pinned peers were dropped, never obeyed ({}): something else published on the run's bus (docs/security.md)",
+            parts.join(", ")
+        )
+    })
+}
+
 /// Every counter of the stats files and records that is a loss (a sample, record or
 /// command that did not get where it was going) or a rejection (a message refused by a
 /// check), by `process.counter`: all of them, zero or not, so a reader never has to guess
@@ -232,6 +259,13 @@ pub fn loss_counters(
             rejections.insert(format!("plant.commands_{k}"), json!(v));
         }
         rejections.insert("plant.step_refusals".into(), json!(p.step_refusals));
+        // Samples of a publisher other than the pinned FSW: dropped, never obeyed.
+        let f = &p.foreign_samples;
+        rejections.insert(
+            "plant.foreign_actuator_command".into(),
+            json!(f.actuator_command),
+        );
+        rejections.insert("plant.foreign_fsw_health".into(), json!(f.fsw_health));
     }
     if let Some(f) = fsw {
         for (k, v) in [
@@ -248,6 +282,15 @@ pub fn loss_counters(
             ("side_inbound_errors", f.side.inbound_errors),
         ] {
             losses.insert(format!("fsw.{k}"), json!(v));
+        }
+        // Samples of a publisher other than the pinned plant, and real-time frames numbered
+        // beyond what the clock says the plant has sent: dropped before any use.
+        for (k, v) in [
+            ("foreign_sensor_frame", f.foreign_samples.sensor_frame),
+            ("foreign_plant_health", f.foreign_samples.plant_health),
+            ("frames_ahead_of_clock", f.frames_ahead_of_clock),
+        ] {
+            rejections.insert(format!("fsw.{k}"), json!(v));
         }
     }
     for (k, v) in &facts.fsw_rejections {
@@ -515,6 +558,9 @@ pub fn fly<F: FswSection, P: Section>(
     let fsw_stats = read_stats::<FswStats>(&out, FSW_STATS_FILE)
         .map_err(|e| problems.push(format!("fsw: {e}")))
         .ok();
+    if let Some(note) = foreign_note(plant_stats.as_ref(), fsw_stats.as_ref()) {
+        eprintln!("{note}");
+    }
     let ending = end_reason(
         interrupted_by,
         (plant_st, plant_stats.as_ref()),
@@ -697,4 +743,36 @@ pub fn fly<F: FswSection, P: Section>(
         completed,
         summary,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::foreign_note;
+    use zulu_runtime::stats::{ForeignFromFsw, ForeignFromPlant, FswStats, PlantStats};
+
+    #[test]
+    fn foreign_samples_are_noted_per_process_and_topic_and_none_is_silence() {
+        let (fsw, plant) = (FswStats::default(), PlantStats::default());
+        assert_eq!(foreign_note(Some(&plant), Some(&fsw)), None);
+        assert_eq!(foreign_note(None, None), None);
+        let fsw = FswStats {
+            foreign_samples: ForeignFromPlant {
+                sensor_frame: 3,
+                plant_health: 0,
+            },
+            ..FswStats::default()
+        };
+        let plant = PlantStats {
+            foreign_samples: ForeignFromFsw {
+                actuator_command: 2,
+                fsw_health: 1,
+            },
+            ..PlantStats::default()
+        };
+        let note = foreign_note(Some(&plant), Some(&fsw)).unwrap();
+        assert!(
+            note.contains("(fsw sensor_frame 3, plant actuator_command 2, plant fsw_health 1)"),
+            "{note}"
+        );
+    }
 }

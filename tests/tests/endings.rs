@@ -68,6 +68,11 @@ fn a_flight_to_its_duration_says_so_and_lists_every_loss_counter() {
         "fsw.frames_non_finite",
         "fsw.frames_stale",
         "fsw.foreign_frames_answered",
+        "fsw.foreign_sensor_frame",
+        "fsw.foreign_plant_health",
+        "fsw.frames_ahead_of_clock",
+        "plant.foreign_actuator_command",
+        "plant.foreign_fsw_health",
     ] {
         assert_eq!(rejections[k], 0, "{k}: {rejections:?}");
     }

@@ -488,6 +488,13 @@ fn a_restarted_fsw_is_picked_up_again() {
         stats["held_frames"], 0,
         "lockstep never integrates without an answer: {stats}"
     );
+    // The new FSW's command and heartbeat publishers were pinned in place of the dead one's
+    // (iceoryx2's node monitor: its process is gone), once each.
+    assert_eq!(stats["peer_repins"], 2, "{stats}");
+    assert!(
+        log.contains("its one successor is pinned (a restarted FSW)"),
+        "{log}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -752,6 +759,10 @@ fn forged_samples_from_another_process_change_nothing_over_iceoryx2() {
         err.contains("from a publisher other than the plant's pinned one was dropped"),
         "{err}"
     );
+    assert!(
+        err.contains("were dropped, never obeyed (fsw sensor_frame "),
+        "{err}"
+    );
     for d in [calm, forged] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -790,6 +801,10 @@ fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
     drop((endpoints, watch, plant_node, fsw_node));
     assert_same_flight_csv(&calm, &forged, "the forged samples changed the flight");
     assert_foreign_counted(&forged, sent);
+    assert!(
+        err.contains("were dropped, never obeyed (fsw sensor_frame "),
+        "{err}"
+    );
     for d in [calm, forged] {
         let _ = std::fs::remove_dir_all(d);
     }
