@@ -584,9 +584,9 @@ const FORGED_BATCHES: u32 = 20;
 /// side start early) has seen the flight at frame `from_seq`. Per heartbeat it sees go by:
 /// sensor frames numbered ahead of the plant's (so they arrive before the genuine ones),
 /// pitched 0.3 rad nose-up (flown, they would steer the vehicle into a Q-alpha far beyond its
-/// limits), the plant's `Health { state: FINISHED }` (would end the FSW's mission), actuator
-/// commands for those frames with `cutoff` (would end the flight at once) and the FSW's
-/// FINISHED. Returns what it sent and its endpoints (to be kept open until the flight is
+/// limits), the plant's `Health { state: FINISHED }` as from the plant node (would end the
+/// FSW's mission), actuator commands for those frames with `cutoff` (would end the flight at
+/// once) and the FSW's FINISHED as from the FSW node. Returns what it sent and its endpoints (to be kept open until the flight is
 /// over); `None` if the flight never reached `from_seq`.
 fn forge<N: zulu_bus::BusNode>(
     plant_node: &mut N,
@@ -600,27 +600,30 @@ where
     N::Pub<zulu_msgs::ActuatorCommand>: 'static,
 {
     use zulu_bus::{Publisher, Topic};
-    use zulu_msgs::{ActuatorCommand, Health, NodeState, SensorFrame, Time};
+    use zulu_msgs::{ActuatorCommand, Health, NodeId, NodeState, SensorFrame, Time};
     const FRAME_S: f64 = 0.01;
-    // The frame the flight is at, from the newest heartbeat's stamp.
-    let mut now = |timeout: Duration| -> Option<u64> {
+    // The frame the flight is at, from the newest heartbeat stamped after frame `after` (the
+    // forger's own FINISHED heartbeats, stamped at the frame they were sent in, come back to
+    // its watch too).
+    let mut now = |timeout: Duration, after: Option<u64>| -> Option<u64> {
         let t0 = Instant::now();
-        let mut last = None;
+        let mut newest = None;
         while t0.elapsed() < timeout {
             while let Some(h) = watch() {
-                last = Some((h.stamp.as_secs_f64() / FRAME_S).round() as u64);
+                let k = (h.stamp.as_secs_f64() / FRAME_S).round() as u64;
+                newest = newest.max(Some(k));
             }
-            if last.is_some() {
-                return last;
+            if newest > after {
+                return newest;
             }
             std::thread::sleep(Duration::from_micros(200));
         }
         None
     };
     // The pins are made at the handshake: publish nothing before the flight is under way.
-    let mut at = now(Duration::from_secs(60))?;
+    let mut at = now(Duration::from_secs(60), None)?;
     while at < from_seq {
-        at = now(Duration::from_secs(10))?;
+        at = now(Duration::from_secs(10), Some(at))?;
     }
     let mut frames = plant_node
         .publisher::<SensorFrame>(Topic::SensorFrame)
@@ -630,7 +633,10 @@ where
         .publisher::<ActuatorCommand>(Topic::ActuatorCommand)
         .ok()?;
     let mut fsw_health = fsw_node.publisher::<Health>(Topic::FswHealth).ok()?;
-    let finished = Health {
+    let finished = |node: NodeId, k: u64| Health {
+        seq: 1 << 40,
+        stamp: Time::from_secs_f64(k as f64 * FRAME_S),
+        node: node as u8,
         state: NodeState::Finished as u8,
         ..Health::default()
     };
@@ -659,10 +665,12 @@ where
             };
             sent.commands += u64::from(commands.publish(&cmd).is_ok());
         }
-        sent.plant_health += u64::from(plant_health.publish(&finished).is_ok());
-        sent.fsw_health += u64::from(fsw_health.publish(&finished).is_ok());
+        let beat = finished(NodeId::Plant, at);
+        sent.plant_health += u64::from(plant_health.publish(&beat).is_ok());
+        let beat = finished(NodeId::Fsw, at);
+        sent.fsw_health += u64::from(fsw_health.publish(&beat).is_ok());
         // The next batch once the flight has moved on (its end ends the forging).
-        match now(Duration::from_secs(5)) {
+        match now(Duration::from_secs(5), Some(at)) {
             Some(k) => at = k,
             None => break,
         }
