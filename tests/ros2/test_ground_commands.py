@@ -8,7 +8,8 @@ lockstep flights, sent by an rclpy "ground station" node that also forges actuat
   heading retarget, then safe mode, then its release, each published once the FSW telemetry the
   ground station hears passes a trigger time, take effect at the frame boundary where the FSW
   counts them accepted (and not a frame earlier: flight.csv equals the reference flight up to
-  there); six malformed commands published with the first one are each rejected and counted.
+  there); seven malformed commands published with the first one are each rejected and counted
+  (seq 2^64-1 among them: refused as a seq jump, so the station's later 10 and 11 still pass).
   Each command is recorded as received with its verdict and the FSW time it was applied at
   (`fsw_ground_commands.csv`), and is in flight.mcap on `/zulu/ground_command` (logged at that
   time) with its verdict on `/zulu/ground_command_verdict`; with ground commands off there is
@@ -55,10 +56,12 @@ CODE = {"SAFE_MODE_ENTER": 1, "SAFE_MODE_EXIT": 2, "HEADING_CHANGE": 3}
 FORGED_STAMP_S = -1000
 # zulu_msgs/msg/GroundCommandVerdict VERDICT_* values.
 VERDICT_CODE = {"ACCEPTED": 0, "NON_FINITE": 1, "UNKNOWN_CODE": 2, "OUT_OF_RANGE": 3,
-                "DUPLICATE": 4, "OUT_OF_ORDER": 5, "STALE": 6}
+                "DUPLICATE": 4, "OUT_OF_ORDER": 5, "STALE": 6, "SEQ_JUMP": 7}
 # The verdict on each scripted command, in publishing order (script()).
 VERDICTS = ["ACCEPTED", "DUPLICATE", "OUT_OF_ORDER", "UNKNOWN_CODE", "NON_FINITE",
-            "OUT_OF_RANGE", "STALE", "ACCEPTED", "ACCEPTED"]
+            "OUT_OF_RANGE", "STALE", "SEQ_JUMP", "ACCEPTED", "ACCEPTED"]
+# The last seq there is: accepted, it would leave the ground station no seq above it.
+SEQ_MAX = 2**64 - 1
 GROUND_TOPICS = ["/zulu/ground_command", "/zulu/ground_command_verdict"]
 
 
@@ -74,6 +77,7 @@ def script():
             (3, CODE["HEADING_CHANGE"], 0.0, float("nan")),         # non-finite
             (4, CODE["HEADING_CHANGE"], 0.0, math.radians(20.0)),   # out of range
             (5, CODE["SAFE_MODE_ENTER"], 1000.0, 0.0),              # stale (far ahead)
+            (SEQ_MAX, CODE["SAFE_MODE_ENTER"], 0.0, 0.0),           # seq jump (beyond 256)
         ]),
         (20.0, [(10, CODE["SAFE_MODE_ENTER"], 0.0, 0.0)]),
         (20.5, [(11, CODE["SAFE_MODE_EXIT"], 0.0, 0.0)]),
@@ -357,7 +361,8 @@ def test_every_malformed_ground_command_is_rejected_and_counted(commands_on):
         "1 HEADING_CHANGE accepted", "1 HEADING_CHANGE rejected (Duplicate)",
         "0 SAFE_MODE_ENTER rejected (OutOfOrder)", "2 unknown code rejected (UnknownCode)",
         "3 HEADING_CHANGE rejected (NonFinite)", "4 HEADING_CHANGE rejected (OutOfRange)",
-        "5 SAFE_MODE_ENTER rejected (Stale)", "10 SAFE_MODE_ENTER accepted",
+        "5 SAFE_MODE_ENTER rejected (Stale)",
+        f"{SEQ_MAX} SAFE_MODE_ENTER rejected (SeqJump)", "10 SAFE_MODE_ENTER accepted",
         "11 SAFE_MODE_EXIT accepted",
     ], verdicts
     counters = {k.removeprefix("telemetry.ground_"): int(float(v)) for k, v in last.items()
@@ -366,6 +371,7 @@ def test_every_malformed_ground_command_is_rejected_and_counted(commands_on):
         "accepted": 3, "last_seq": 11,
         "rejected_non_finite": 1, "rejected_unknown_code": 1, "rejected_out_of_range": 1,
         "rejected_duplicate": 1, "rejected_out_of_order": 1, "rejected_stale": 1,
+        "rejected_seq_jump": 1,
     }, counters
     stats = json.loads((out / "fsw_stats.json").read_text())
     assert stats["peer_timeouts"] == 0, stats
