@@ -35,14 +35,17 @@ const SIDE_LINGER: Duration = Duration::from_millis(250);
 /// Outbound samples published per round before inbound subscriptions are polled again.
 const OUTBOUND_BATCH: usize = 256;
 
-/// The ROS 2 node configuration of a process: node name from the role, domain from `[ros2]`.
+/// The ROS 2 node configuration of a process: node name from the role, domain and DDS
+/// Security keystore from `[ros2]`.
 pub fn ros2_node_config(cfg: &ProcessTables, role: Role) -> Ros2Config {
-    let rc = Ros2Config::new(role.node_name());
+    let mut rc = Ros2Config::new(role.node_name());
     if cfg.ros2.domain_id >= 0 {
-        rc.with_domain_id(cfg.ros2.domain_id as u16)
-    } else {
-        rc
+        rc = rc.with_domain_id(cfg.ros2.domain_id as u16);
     }
+    if !cfg.ros2.keystore.is_empty() {
+        rc = rc.with_keystore(&cfg.ros2.keystore);
+    }
+    rc
 }
 
 /// How much later than usual the launcher starts frame 0 of a real-time run: the time each

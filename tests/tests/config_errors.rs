@@ -137,6 +137,10 @@ fn out_of_range_values_say_what_is_allowed() {
         &["ros2.domain_id", "232"],
     );
     has(
+        &refuse("[ros2]\nkeystore = \"/nonexistent/zulu_keystore\"\n", &[]),
+        &["ros2.keystore", "enclaves/zulu/plant", "make_keystore.sh"],
+    );
+    has(
         &refuse("[run]\nprefix = \"a/b\"\n", &[]),
         &["run.prefix", "[A-Za-z0-9_-]"],
     );

@@ -817,3 +817,40 @@ fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// DDS Security (build with `--features zulu/dds-security`): a lockstep flight over ROS 2 with
+/// a keystore from make_keystore.sh, every participant authenticated and its traffic
+/// encrypted, is byte for byte the same flight as over iceoryx2.
+#[cfg(feature = "dds-security")]
+#[test]
+fn a_ros2_flight_over_dds_security_is_the_same_flight() {
+    let (a, b) = (out_dir("sec_iox2"), out_dir("sec_ros2"));
+    let ks = out_dir("sec_keystore");
+    let script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../msgs/bus/security/make_keystore.sh");
+    let made = Command::new("bash").arg(&script).arg(&ks).output().unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=6"]);
+    assert!(oa.status.success(), "{}", stderr(&oa));
+    let domain = format!("ros2.domain_id={}", 100 + std::process::id() % 100);
+    let keystore = format!("ros2.keystore={}", ks.display());
+    let ob = fly(
+        "nominal_ros2.toml",
+        &b,
+        &["run.duration_s=6", &domain, &keystore],
+    );
+    let err = stderr(&ob);
+    assert!(ob.status.success(), "{err}");
+    assert_same_flight_csv(
+        &a,
+        &b,
+        "the lockstep flight over DDS Security differs from the iceoryx2 one",
+    );
+    for d in [a, b, ks] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

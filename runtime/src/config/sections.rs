@@ -266,6 +266,11 @@ pub struct Ros2Config {
     /// Before the flight, each process waits up to this long (wall clock, s) for every one of
     /// its monitoring topics to have a subscriber; 0: no wait.
     pub monitor_wait_s: f64,
+    /// DDS Security keystore (made by `msgs/bus/security/make_keystore.sh`): each process
+    /// joins ROS 2 as its enclave's authenticated identity, `<keystore>/enclaves/zulu/<node>`
+    /// (docs/security.md). Needs the processes built with the zulu_bus feature
+    /// `dds-security`; empty: plain DDS.
+    pub keystore: String,
 }
 
 /// The slowest monitoring rate a `[ros2] *_rate_hz` key allows (Hz).
@@ -287,6 +292,7 @@ impl Default for Ros2Config {
             imu_rate_hz: 100.0,
             clock_rate_hz: 100.0,
             monitor_wait_s: 0.0,
+            keystore: String::new(),
         }
     }
 }
@@ -320,6 +326,23 @@ impl Ros2Config {
             60.0,
             "s (0: no wait)",
         )?;
+        if !self.keystore.is_empty() {
+            for node in ["plant", "fsw"] {
+                let enclave = std::path::Path::new(&self.keystore)
+                    .join("enclaves/zulu")
+                    .join(node);
+                if !enclave.is_dir() {
+                    return Err(CheckError::new(
+                        "ros2.keystore",
+                        &self.keystore,
+                        &format!(
+                            "a keystore with an enclave per process ({} is missing: msgs/bus/security/make_keystore.sh makes it)",
+                            enclave.display()
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 

@@ -1,6 +1,7 @@
 //! Configuration of a ROS 2 bus node: which DDS domain, which node name, how long `publish`
 //! may wait for a full reliable send window.
 
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use crate::BusError;
@@ -25,6 +26,12 @@ pub struct Ros2Config {
     /// `BusError::Send`. Zero (the default) never waits. ros2-client's own default is
     /// 100 ms, far too long for a 100 Hz loop.
     pub publish_max_block: Duration,
+    /// DDS Security: a keystore made by `msgs/bus/security/make_keystore.sh`; the node loads
+    /// its enclave [`Ros2Config::enclave`] and joins only as that authenticated identity,
+    /// with its signed permissions (docs/security.md). `None`: plain DDS, nothing
+    /// authenticated. Needs the `dds-security` feature: without it, opening a node with a
+    /// keystore is an error (never a silent fallback to plain DDS).
+    pub keystore: Option<PathBuf>,
 }
 
 impl Ros2Config {
@@ -35,7 +42,24 @@ impl Ros2Config {
             node_name: node_name.into(),
             domain_id: None,
             publish_max_block: Duration::ZERO,
+            keystore: None,
         }
+    }
+
+    /// The same with DDS Security from `keystore` (see [`Ros2Config::keystore`]).
+    pub fn with_keystore(mut self, keystore: impl Into<PathBuf>) -> Self {
+        self.keystore = Some(keystore.into());
+        self
+    }
+
+    /// This node's enclave in `keystore`: `<keystore>/enclaves/zulu/<node_name>` (the SROS2
+    /// layout: `identity_ca.cert.pem`, `cert.pem`, `key.pem`, `permissions_ca.cert.pem`,
+    /// `governance.p7s`, `permissions.p7s`).
+    pub fn enclave(&self, keystore: &Path) -> PathBuf {
+        keystore
+            .join("enclaves")
+            .join(super::NAMESPACE.trim_start_matches('/'))
+            .join(&self.node_name)
     }
 
     /// The same in domain `domain_id` (tests give each test its own).

@@ -50,7 +50,9 @@ impl Ros2Node {
         };
         let name = NodeName::new(NAMESPACE, &config.node_name)
             .map_err(|e| open_err(format!("bad node name: {e}")))?;
-        let context = Context::with_options(ContextOptions::new().domain_id(domain_id))
+        let options = security_options(&config, ContextOptions::new().domain_id(domain_id))
+            .map_err(open_err)?;
+        let context = Context::with_options(options)
             .map_err(|e| open_err(format!("DDS participant in domain {domain_id}: {e}")))?;
         // A rosout writer like every ROS node, but no parameter services: the bus node only
         // publishes and subscribes its topics (and stays read-only for ground tools).
@@ -178,6 +180,53 @@ impl Ros2Node {
             Arc::clone(&self.matches),
             source,
         ))
+    }
+}
+
+/// `options` with DDS Security from the config's keystore, if it has one: the node's enclave
+/// must hold every file of it (RustDDS reads them when the participant is made, and refuses
+/// an identity or permissions it cannot verify).
+#[cfg(feature = "dds-security")]
+fn security_options(
+    config: &Ros2Config,
+    options: ContextOptions,
+) -> Result<ContextOptions, String> {
+    let Some(keystore) = &config.keystore else {
+        return Ok(options);
+    };
+    let enclave = config.enclave(keystore);
+    for file in [
+        "identity_ca.cert.pem",
+        "cert.pem",
+        "key.pem",
+        "permissions_ca.cert.pem",
+        "governance.p7s",
+        "permissions.p7s",
+    ] {
+        if !enclave.join(file).is_file() {
+            return Err(format!(
+                "DDS Security: no {file} in the enclave {} (make it with msgs/bus/security/make_keystore.sh)",
+                enclave.display()
+            ));
+        }
+    }
+    // The keystore's identity keys are not password-protected (RustDDS 0.15 cannot read an
+    // encrypted one): the keystore directory's permissions protect them.
+    Ok(options.enable_security(enclave, String::new()))
+}
+
+/// Without the `dds-security` feature a keystore cannot be honoured: refused, never ignored.
+#[cfg(not(feature = "dds-security"))]
+fn security_options(
+    config: &Ros2Config,
+    options: ContextOptions,
+) -> Result<ContextOptions, String> {
+    match &config.keystore {
+        None => Ok(options),
+        Some(k) => Err(format!(
+            "DDS Security keystore {} given, but this build has no DDS Security (cargo feature dds-security of zulu_bus)",
+            k.display()
+        )),
     }
 }
 

@@ -509,3 +509,134 @@ fn ground_commands_come_from_a_foreign_node() {
     assert_eq!(rx.foreign(), 0);
     assert_eq!(rx.topic(), "ground_command");
 }
+
+/// Without the `dds-security` feature a keystore is refused at open, never ignored.
+#[cfg(not(feature = "dds-security"))]
+#[test]
+fn a_keystore_without_dds_security_is_refused() {
+    let cfg = Ros2Config::new("fsw")
+        .with_domain_id(test_domain(13))
+        .with_keystore("/nonexistent/keystore");
+    let e = Ros2Node::open(cfg).err().expect("refused").to_string();
+    assert!(e.contains("cargo feature dds-security"), "{e}");
+}
+
+/// DDS Security (feature `dds-security`), with a keystore made by make_keystore.sh: the
+/// plant's and the FSW's authenticated participants carry the bus; a participant without
+/// security (whatever node name it claims) is never matched and delivers nothing; a
+/// participant of another keystore (another CA) neither; and an authenticated node that is
+/// not the plant may not even create a sensor-frame publisher (its signed permissions).
+#[cfg(feature = "dds-security")]
+mod dds_security {
+    use super::*;
+    use std::path::{Path, PathBuf};
+
+    fn keystore(name: &str, nodes: &[&str]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("zulu_keystore_{name}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("security/make_keystore.sh");
+        let out = std::process::Command::new("bash")
+            .arg(&script)
+            .arg(&dir)
+            .args(nodes)
+            .output()
+            .expect("run make_keystore.sh");
+        assert!(
+            out.status.success(),
+            "make_keystore.sh: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    }
+
+    fn secure(node: &str, domain: u16, ks: &Path) -> Ros2Node {
+        Ros2Node::open(
+            Ros2Config::new(node)
+                .with_domain_id(domain)
+                .with_keystore(ks),
+        )
+        .unwrap_or_else(|e| panic!("secure node {node}: {e}"))
+    }
+
+    #[test]
+    fn only_authenticated_permitted_participants_reach_the_bus() {
+        let domain = test_domain(14);
+        let ks = keystore("main", &["plant", "fsw", "intruder"]);
+        let other_ks = keystore("other", &["plant"]);
+        let mut fsw = secure("fsw", domain, &ks);
+        let mut plant = secure("plant", domain, &ks);
+        let mut rx = fsw.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
+        let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        // Without security, and with another CA's identity, both calling themselves plant.
+        let mut plain = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+        let mut plain_tx = plain.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        let mut alien = secure("plant", domain, &other_ks);
+        let mut alien_tx = alien.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        wait_for("the secure plant pinned", DISCOVERY_TIMEOUT, || {
+            rx.pin_peer().is_ready() && tx.subscriber_count() > 0
+        });
+        let sent: Vec<SensorFrame> = (0..3).map(|i| distinct::<SensorFrame>(i * 100)).collect();
+        for m in &sent {
+            tx.publish(m).unwrap();
+            let _ = plain_tx.publish(m);
+            let _ = alien_tx.publish(m);
+        }
+        let mut got = Vec::new();
+        wait_for("3 frames over DDS Security", DISCOVERY_TIMEOUT, || {
+            while let Some(m) = rx.try_recv().unwrap() {
+                got.push(m);
+            }
+            got.len() >= 3
+        });
+        assert_eq!(got, sent, "encrypted and intact");
+        // Given time to match, the unauthenticated ones never did: nothing of theirs arrived.
+        std::thread::sleep(Duration::from_secs(2));
+        for m in &sent {
+            let _ = plain_tx.publish(m);
+            let _ = alien_tx.publish(m);
+        }
+        std::thread::sleep(Duration::from_millis(500));
+        assert_eq!(rx.try_recv().unwrap(), None);
+        assert_eq!(
+            rx.foreign(),
+            0,
+            "their samples never even reached the reader"
+        );
+        assert_eq!(
+            rx.publisher_count(),
+            1,
+            "only the authenticated plant matched"
+        );
+        assert_eq!(plain_tx.subscriber_count(), 0);
+        assert_eq!(alien_tx.subscriber_count(), 0);
+        // Authenticated, but its permissions deny publishing the plant's topics.
+        let mut intruder = secure("intruder", domain, &ks);
+        let refused = intruder
+            .publisher::<SensorFrame>(Topic::SensorFrame)
+            .err()
+            .expect("a node the permissions deny created a sensor-frame publisher")
+            .to_string();
+        assert!(refused.contains("security"), "{refused}");
+        // What it is allowed: watching.
+        assert!(intruder
+            .subscriber::<SensorFrame>(Topic::SensorFrame)
+            .is_ok());
+        let _ = std::fs::remove_dir_all(ks);
+        let _ = std::fs::remove_dir_all(other_ks);
+    }
+
+    #[test]
+    fn a_missing_enclave_is_refused_with_its_path() {
+        let ks = keystore("partial", &["plant"]);
+        let e = Ros2Node::open(
+            Ros2Config::new("fsw")
+                .with_domain_id(test_domain(15))
+                .with_keystore(&ks),
+        )
+        .err()
+        .expect("refused")
+        .to_string();
+        assert!(e.contains("enclaves/zulu/fsw"), "{e}");
+        let _ = std::fs::remove_dir_all(ks);
+    }
+}
