@@ -818,7 +818,7 @@ fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
     }
 }
 
-/// DDS Security (build with `--features zulu/dds-security`): a lockstep flight over ROS 2 with
+/// DDS Security (build with `--features zulu_tests/dds-security`): a lockstep flight over ROS 2 with
 /// a keystore from make_keystore.sh, every participant authenticated and its traffic
 /// encrypted, is byte for byte the same flight as over iceoryx2.
 #[cfg(feature = "dds-security")]
