@@ -227,6 +227,7 @@ fn ground_cause(r: zulu_fsw::ground_command::GroundRejection) -> &'static str {
         OutOfRange => "out_of_range",
         Duplicate => "duplicate",
         OutOfOrder => "out_of_order",
+        SeqJump => "seq_jump",
         Stale => "stale",
     }
 }

@@ -119,6 +119,12 @@ mod tests {
         fn publisher_count(&self) -> usize {
             1
         }
+        fn pin_peer(&mut self) -> zulu_bus::PeerPin {
+            zulu_bus::PeerPin::Open
+        }
+        fn foreign(&self) -> u64 {
+            0
+        }
     }
 
     #[test]

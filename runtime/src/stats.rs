@@ -48,6 +48,15 @@ pub struct FswStats {
     pub monitor_dropped: u64,
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
+    /// Real time: frames whose seq names a frame the plant cannot have sent yet by the shared
+    /// clock (its release is still to come): refused before anything of them is used (the
+    /// FSW's `frame_slot`).
+    pub frames_ahead_of_clock: u64,
+    /// Samples dropped because a publisher other than the plant's pinned one sent them (or
+    /// before the pin), per topic ("Peers" in the zulu_bus docs).
+    pub foreign_samples: ForeignFromPlant,
+    /// Times a restarted plant's publishers were pinned in place of the gone ones.
+    pub peer_repins: u64,
     pub max_cycle_time_ns: u64,
     /// Samples the bus refused before the loop saw them, per topic (`sensor_frame`,
     /// `plant/health`, and `ground_command` when subscribed) and cause: malformed bytes
@@ -108,7 +117,28 @@ pub struct PlantStats {
     pub monitor_dropped: u64,
     /// What the process's ROS 2 side lost (written by the process after the side stopped).
     pub side: SideCounts,
+    /// Samples dropped because a publisher other than the FSW's pinned one sent them (or
+    /// before the pin), per topic ("Peers" in the zulu_bus docs).
+    pub foreign_samples: ForeignFromFsw,
+    /// Times a restarted FSW's publishers were pinned in place of the gone ones.
+    pub peer_repins: u64,
     pub rt: RtStatus,
+}
+
+/// Foreign samples on the FSW's two subscriptions (see [`FswStats::foreign_samples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForeignFromPlant {
+    pub sensor_frame: u64,
+    pub plant_health: u64,
+}
+
+/// Foreign samples on the plant's two subscriptions (see [`PlantStats::foreign_samples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForeignFromFsw {
+    pub actuator_command: u64,
+    pub fsw_health: u64,
 }
 
 /// The losses of a process's ROS 2 side thread (zero without one).

@@ -9,18 +9,18 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, PeerPin, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FswTelemetry, Health, NodeState, SensorFrame, Time};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
 use zulu_runtime::record_types::{record_path, stem, FswRecord, FswTiming};
-use zulu_runtime::stats::FswStats;
+use zulu_runtime::stats::{ForeignFromPlant, FswStats};
 use zulu_runtime::{
     next_message, Clock, EventLog, HealthReporter, InboundRejects, LoopConfig, MonitorTap,
     PeerEvent, PeerStats, PeerWatch,
 };
 
-use crate::{FlightComputer, FswAppError, Reoffers};
+use crate::{frame_slot, FlightComputer, FrameSlot, FswAppError, Reoffers};
 
 /// Lockstep: the plant's heartbeats are looked at on every this many empty polls of the sensor
 /// frames, not on each: a poll is then one receive, so a frame is seen one receive after it
@@ -96,6 +96,8 @@ pub(crate) struct FswEndpoints<N: BusNode> {
     /// What the bus refuses on each subscription: counted by cause, said once, never fatal.
     pub(crate) sensor_rejects: InboundRejects,
     pub(crate) health_rejects: InboundRejects,
+    /// The last pin of (sensor frames, plant health), from the start-up handshake.
+    pins: (PeerPin, PeerPin),
 }
 
 impl<N: BusNode> FswEndpoints<N> {
@@ -111,12 +113,54 @@ impl<N: BusNode> FswEndpoints<N> {
             health: node.publisher(Topic::FswHealth)?,
             sensor_rejects: InboundRejects::new("fsw", Topic::SensorFrame),
             health_rejects: InboundRejects::new("fsw", Topic::PlantHealth),
+            pins: (
+                PeerPin::Unpinned { candidates: 0 },
+                PeerPin::Unpinned { candidates: 0 },
+            ),
         })
     }
 
-    /// The plant is on the bus: it takes the commands and sends the frames.
-    pub(crate) fn connected(&self) -> bool {
-        self.commands.subscriber_count() > 0 && self.sensors.publisher_count() > 0
+    /// The start-up handshake, one try: the plant takes the commands, and its two publishers
+    /// are pinned (the pin rule applied now).
+    pub(crate) fn connect(&mut self) -> bool {
+        self.pins = (self.sensors.pin_peer(), self.plant_health.pin_peer());
+        self.commands.subscriber_count() > 0 && self.pins.0.is_ready() && self.pins.1.is_ready()
+    }
+
+    /// Why the handshake pinned no peer (empty unless a topic had several candidates).
+    pub(crate) fn unpinned_why(&self) -> String {
+        zulu_bus::unpinned_why(&[
+            (Topic::SensorFrame, self.pins.0),
+            (Topic::PlantHealth, self.pins.1),
+        ])
+    }
+
+    /// Samples dropped so far because a publisher other than the plant's pinned one sent them.
+    pub(crate) fn foreign(&self) -> ForeignFromPlant {
+        ForeignFromPlant {
+            sensor_frame: self.sensors.foreign(),
+            plant_health: self.plant_health.foreign(),
+        }
+    }
+
+    /// The re-pin rule on both subscriptions, for a restarted plant (once the gone one's
+    /// publishers are gone); says each new pin and returns how many there were.
+    pub(crate) fn repin(&mut self, log: &mut EventLog) -> u64 {
+        let pins = [
+            (Topic::SensorFrame, self.sensors.pin_peer()),
+            (Topic::PlantHealth, self.plant_health.pin_peer()),
+        ];
+        let mut new = 0;
+        for (topic, pin) in pins {
+            if pin == (PeerPin::Pinned { new: true }) {
+                new += 1;
+                log.say(format!(
+                    "fsw: {}: the plant's publisher pinned before is gone; its one successor is pinned (a restarted plant)",
+                    topic.name()
+                ));
+            }
+        }
+        new
     }
 
     /// Drains the plant's heartbeats; whether one of them says Finished. A refused sample is
@@ -187,8 +231,8 @@ impl Stall {
         }
     }
 
-    fn maybe_inject(&mut self, frame: &SensorFrame, clock: &impl Clock, log: &mut EventLog) {
-        if self.pending && frame.stamp.as_secs_f64() >= self.at_s {
+    fn maybe_inject(&mut self, stamp: Time, clock: &impl Clock, log: &mut EventLog) {
+        if self.pending && stamp.as_secs_f64() >= self.at_s {
             self.pending = false;
             log.say(format!(
                 "fsw: injecting a {:.1} ms stall (test key timing.inject_stall_ms)",
@@ -256,7 +300,7 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
                     if self.watch.heard(clock.now_ns()) == Some(PeerEvent::Recovered) {
                         self.log.say(format!(
                             "fsw: plant back at t = {:.2} s",
-                            f.stamp.as_secs_f64()
+                            self.last_stamp.as_secs_f64()
                         ));
                     }
                     self.published.check(
@@ -280,22 +324,30 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
     /// Real time, one poll of the sensor frames: frame k or newer, the newest; older ones
     /// are skipped and counted (a frame before k was due back at the plant before this
     /// release, so answering it would only be a late command). Refused samples are no
-    /// frames: counted apart, never as skipped frames.
-    pub(crate) fn poll_realtime_frame(&mut self) -> Result<Option<SensorFrame>, FswAppError> {
+    /// frames: counted apart, never as skipped frames. Each seq is first checked against the
+    /// clock ([`frame_slot`]): one the plant cannot have sent yet is refused and counted,
+    /// never chosen, never scheduled by.
+    pub(crate) fn poll_realtime_frame(
+        &mut self,
+        clock: &impl Clock,
+    ) -> Result<Option<SensorFrame>, FswAppError> {
+        let now_ns = clock.now_ns();
         let mut latest = None;
         while let Some(f) = next_message(
             &mut self.ep.sensors,
             &mut self.ep.sensor_rejects,
             Some(&mut self.log),
         ) {
-            if f.seq < self.k {
-                self.stats.frames_skipped += 1;
-                continue;
+            match frame_slot(f.seq, self.k, now_ns, self.lc.epoch_ns, self.lc.frame_ns) {
+                FrameSlot::Late => self.stats.frames_skipped += 1,
+                FrameSlot::AheadOfClock => self.stats.frames_ahead_of_clock += 1,
+                FrameSlot::Due => {
+                    if latest.is_some() {
+                        self.stats.frames_skipped += 1;
+                    }
+                    latest = Some(f);
+                }
             }
-            if latest.is_some() {
-                self.stats.frames_skipped += 1;
-            }
-            latest = Some(f);
         }
         Ok(latest)
     }
@@ -316,17 +368,28 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
             had_frame: false,
             deadline_miss: false,
         };
+        // The frame this cycle answered (real time: frame k, or a newer one the clock says
+        // was released, checked when it was taken), else the last one.
+        let mut answered_seq = self.last_seq;
         match woken.wake {
             Wake::PlantFinished => return Ok(Some("plant finished the flight".to_string())),
             Wake::Frame(frame) => {
                 timing.had_frame = true;
+                answered_seq = frame.seq;
                 self.step_frame(frame, clock, &mut timing)?;
             }
             Wake::Timeout => self.without_frame(clock),
         }
+        self.note_foreign();
         self.heartbeat(clock);
-        let next_k = self.next_release(woken.release_ns, timing.had_frame, clock, &mut timing);
-        timing.seq = self.last_seq;
+        let next_k = self.next_release(
+            woken.release_ns,
+            timing.had_frame,
+            answered_seq,
+            clock,
+            &mut timing,
+        );
+        timing.seq = answered_seq;
         if let Some(t) = self.records.timing.as_mut() {
             t.push(timing);
         }
@@ -343,21 +406,31 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
     ) -> Result<(), FswAppError> {
         let lc = self.lc;
         let taken_ns = clock.now_ns();
-        if self.watch.heard(taken_ns) == Some(PeerEvent::Recovered) {
-            self.log.say(format!(
-                "fsw: plant back at t = {:.2} s",
-                frame.stamp.as_secs_f64()
-            ));
-        }
-        #[cfg(feature = "fault-injection")]
-        self.stall.maybe_inject(&frame, clock, &mut self.log);
+        let heard = self.watch.heard(taken_ns);
         let timed = lc.mode == Mode::Realtime;
         let step_start_ns = if timed { clock.now_ns() } else { 0 };
+        let accepted_before = self.fc.telemetry().frames_accepted;
         let cmd = self.fc.step(&frame);
         self.reoffers.stepped(frame, cmd);
         if timed {
             timing.step_ns = clock.now_ns() - step_start_ns;
         }
+        // The frame's seq and stamp are used from here on only as the flight software
+        // validated them: the last accepted frame's, from its telemetry.
+        let validated = self.fc.telemetry();
+        if validated.frames_accepted != accepted_before {
+            self.last_seq = validated.seq;
+            self.last_stamp = validated.stamp;
+        }
+        if heard == Some(PeerEvent::Recovered) {
+            self.log.say(format!(
+                "fsw: plant back at t = {:.2} s",
+                self.last_stamp.as_secs_f64()
+            ));
+        }
+        #[cfg(feature = "fault-injection")]
+        self.stall
+            .maybe_inject(self.last_stamp, clock, &mut self.log);
         let sent = self.ep.commands.publish(&cmd);
         let sent_ns = clock.now_ns();
         if lc.mode == Mode::Lockstep {
@@ -373,8 +446,6 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
         let stats = &mut self.stats;
         stats.frames_stepped += 1;
         stats.max_cycle_time_ns = stats.max_cycle_time_ns.max(compute_ns);
-        self.last_seq = frame.seq;
-        self.last_stamp = frame.stamp;
         let mut tlm = self.fc.telemetry();
         tlm.cycle_time_ns = compute_ns;
         tlm.max_cycle_time_ns = stats.max_cycle_time_ns;
@@ -415,6 +486,38 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
             ));
             self.fc.peer_lost();
         }
+        // A restarted plant: its publishers are pinned once the gone ones' places are free
+        // (the re-pin rule, "Peers" in the zulu_bus docs), looked at while the plant is lost:
+        // lockstep after each empty wait (a watchdog frame), real time every
+        // peer_timeout_frames cycles (it reads iceoryx2's node registry).
+        let repin_due = self.lc.mode == Mode::Lockstep
+            || self
+                .k
+                .is_multiple_of(u64::from(self.lc.peer_timeout_frames.max(1)));
+        if self.watch.is_lost() && repin_due {
+            self.stats.peer_repins += self.ep.repin(&mut self.log);
+        }
+    }
+
+    /// Counts the samples of foreign publishers dropped so far; says the first per topic.
+    fn note_foreign(&mut self) {
+        let now = self.ep.foreign();
+        let before = self.stats.foreign_samples;
+        if now == before {
+            return;
+        }
+        for (topic, b, n) in [
+            (Topic::SensorFrame, before.sensor_frame, now.sensor_frame),
+            (Topic::PlantHealth, before.plant_health, now.plant_health),
+        ] {
+            if b == 0 && n > 0 {
+                self.log.say(format!(
+                    "fsw: warning: a sample on {} from a publisher other than the plant's pinned one was dropped (counted in foreign_samples; said once per topic)",
+                    topic.name()
+                ));
+            }
+        }
+        self.stats.foreign_samples = now;
     }
 
     /// The heartbeat, when due (every `health_period_frames` cycles and on a state change).
@@ -461,6 +564,7 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
         &mut self,
         release_ns: u64,
         had_frame: bool,
+        answered_seq: u64,
         clock: &impl Clock,
         timing: &mut FswTiming,
     ) -> u64 {
@@ -478,9 +582,10 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
             next_k = k + ((end_ns - release_ns) / frame_ns).max(1);
         }
         // A cycle that answered a newer frame than its own (it woke late) has done that
-        // frame's cycle too: the next one waits for the frame after it.
+        // frame's cycle too: the next one waits for the frame after it. That frame was
+        // released by the clock (frame_slot), so the schedule never runs ahead of it.
         if had_frame {
-            next_k = next_k.max(self.last_seq + 1);
+            next_k = next_k.max(answered_seq.saturating_add(1));
         }
         // Every release that gets no cycle of its own is counted, never silent.
         self.stats.missed_releases += next_k - k - 1;

@@ -15,8 +15,9 @@ pub enum FswAppError {
     /// Opening an endpoint, a lockstep command the bus refused, a receive that failed.
     #[error("fsw: {0}")]
     Bus(#[from] BusError),
-    #[error("fsw: the plant did not connect within {timeout_s:.1} s")]
-    NotConnected { timeout_s: f64 },
+    /// `why`: empty, or why no peer could be pinned ([`zulu_bus::unpinned_why`]).
+    #[error("fsw: the plant did not connect within {timeout_s:.1} s{why}")]
+    NotConnected { timeout_s: f64, why: String },
     #[error("fsw: event log: {0}")]
     EventLog(#[source] io::Error),
     #[error("fsw: cannot record {what} into {}: {source}", dir.display())]

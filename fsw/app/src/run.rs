@@ -7,8 +7,8 @@ use std::path::Path;
 use zulu_bus::{BusNode, BusRejects};
 use zulu_msgs::{NodeId, NodeState};
 use zulu_runtime::config::Mode;
-pub use zulu_runtime::stats::FswStats;
 use zulu_runtime::stats::{write_stats, FSW_STATS_FILE};
+pub use zulu_runtime::stats::{ForeignFromPlant, FswStats};
 use zulu_runtime::{
     by_topic, current_nice, handshake, make_realtime, pin_current_thread, stop_requested, Clock,
     EventLog, HealthReporter, LoopConfig, MonitorTap, MonotonicClock, PeerStats, PeerWatch,
@@ -100,11 +100,14 @@ pub(crate) fn set_up<'a, N: BusNode, F: FlightComputer>(
     for w in &stats.rt.warnings {
         log.say(format!("fsw: warning: {w}"));
     }
-    let ep = FswEndpoints::<N>::open(node, lc)?;
+    let mut ep = FswEndpoints::<N>::open(node, lc)?;
+    // Start-up handshake: the plant's subscriber is there and its two publishers are pinned
+    // (the only ones obeyed from now on: "Peers" in the zulu_bus docs).
     let deadline = clock.now_ns() + lc.connect_timeout_ns;
-    if handshake(clock, deadline, || ep.connected().then_some(())).is_none() {
+    if handshake(clock, deadline, || ep.connect().then_some(())).is_none() {
         return Err(FswAppError::NotConnected {
             timeout_s: lc.connect_timeout_ns as f64 * 1e-9,
+            why: ep.unpinned_why(),
         });
     }
     let records = FswRecorders::spawn(out, lc.mode)?;
@@ -141,6 +144,7 @@ pub(crate) fn tear_down<N: BusNode, F: FlightComputer>(
     cycle.stats.peer_timeouts = cycle.watch.timeouts;
     cycle.stats.peer_recoveries = cycle.watch.recoveries;
     cycle.stats.records_dropped = cycle.records.rec.dropped();
+    cycle.stats.foreign_samples = cycle.ep.foreign();
     let bye = cycle.health.tick(
         clock,
         cycle.k,

@@ -77,7 +77,7 @@ impl FswWait for RealtimeWait {
             spin_until,
             lc.command_due_ns(k),
             RT_PEER_NAP_NS,
-            || cycle.poll_realtime_frame().transpose(),
+            || cycle.poll_realtime_frame(clock).transpose(),
         );
         let wake = match got {
             Some(f) => Wake::Frame(f?),

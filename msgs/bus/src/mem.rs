@@ -11,7 +11,9 @@ use std::any::Any;
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use crate::{accept, BusError, BusMessage, BusNode, Publisher, Received, Subscriber, Topic};
+use crate::{
+    accept, BusError, BusMessage, BusNode, PeerPin, Publisher, Received, Subscriber, Topic,
+};
 
 type Queue = Arc<Mutex<VecDeque<Box<dyn Any + Send>>>>;
 
@@ -92,6 +94,7 @@ impl BusNode for MemNode {
             bus: self.bus.clone(),
             topic,
             queue,
+            pinned: false,
             _m: std::marker::PhantomData,
         })
     }
@@ -138,6 +141,8 @@ pub struct MemSubscriber<M> {
     bus: MemBus,
     topic: Topic,
     queue: Queue,
+    /// Whether [`Subscriber::pin_peer`] has pinned the topic's publishers (see there).
+    pinned: bool,
     _m: std::marker::PhantomData<fn() -> M>,
 }
 
@@ -174,6 +179,22 @@ impl<M: BusMessage> Subscriber<M> for MemSubscriber<M> {
             .get(&self.topic)
             .copied()
             .unwrap_or(0)
+    }
+
+    /// In-process publishers carry no transport identity, so the pin is on the topic: ready
+    /// once any publisher is there, and nothing is ever foreign. (Forged peers are tested on
+    /// the real transports, which identify publishers.)
+    fn pin_peer(&mut self) -> PeerPin {
+        if self.publisher_count() == 0 {
+            return PeerPin::Unpinned { candidates: 0 };
+        }
+        let new = !self.pinned;
+        self.pinned = true;
+        PeerPin::Pinned { new }
+    }
+
+    fn foreign(&self) -> u64 {
+        0
     }
 }
 

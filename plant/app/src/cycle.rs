@@ -5,12 +5,12 @@
 
 use std::path::Path;
 
-use zulu_bus::{BusError, BusNode, Publisher, Subscriber, Topic};
+use zulu_bus::{BusError, BusNode, PeerPin, Publisher, Subscriber, Topic};
 use zulu_msgs::{ActuatorCommand, FlightPhase, Health, NodeState, PlantTruth, SensorFrame};
 use zulu_runtime::config::Mode;
 use zulu_runtime::record::RecordSink;
 use zulu_runtime::record_types::{record_path, stem, PlantTiming};
-use zulu_runtime::stats::PlantStats;
+use zulu_runtime::stats::{ForeignFromFsw, PlantStats};
 use zulu_runtime::{
     next_message, stop_requested, Clock, EventLog, HealthReporter, InboundRejects, LoopConfig,
     MonitorTap, PeerEvent, PeerStats, PeerWatch,
@@ -30,6 +30,8 @@ pub(crate) struct PlantEndpoints<N: BusNode> {
     /// What the bus refuses on each subscription: counted by cause, said once, never fatal.
     pub(crate) command_rejects: InboundRejects,
     pub(crate) health_rejects: InboundRejects,
+    /// The last pin of (actuator commands, FSW health), from the start-up handshake.
+    pins: (PeerPin, PeerPin),
 }
 
 impl<N: BusNode> PlantEndpoints<N> {
@@ -45,12 +47,54 @@ impl<N: BusNode> PlantEndpoints<N> {
             health: node.publisher(Topic::PlantHealth)?,
             command_rejects: InboundRejects::new("plant", Topic::ActuatorCommand),
             health_rejects: InboundRejects::new("plant", Topic::FswHealth),
+            pins: (
+                PeerPin::Unpinned { candidates: 0 },
+                PeerPin::Unpinned { candidates: 0 },
+            ),
         })
     }
 
-    /// The FSW is on the bus: it takes the frames and sends the commands.
-    pub(crate) fn connected(&self) -> bool {
-        self.sensors.subscriber_count() > 0 && self.commands.publisher_count() > 0
+    /// The start-up handshake, one try: the FSW takes the frames, and its two publishers are
+    /// pinned (the pin rule applied now).
+    pub(crate) fn connect(&mut self) -> bool {
+        self.pins = (self.commands.pin_peer(), self.fsw_health.pin_peer());
+        self.sensors.subscriber_count() > 0 && self.pins.0.is_ready() && self.pins.1.is_ready()
+    }
+
+    /// Why the handshake pinned no peer (empty unless a topic had several candidates).
+    pub(crate) fn unpinned_why(&self) -> String {
+        zulu_bus::unpinned_why(&[
+            (Topic::ActuatorCommand, self.pins.0),
+            (Topic::FswHealth, self.pins.1),
+        ])
+    }
+
+    /// Samples dropped so far because a publisher other than the FSW's pinned one sent them.
+    pub(crate) fn foreign(&self) -> ForeignFromFsw {
+        ForeignFromFsw {
+            actuator_command: self.commands.foreign(),
+            fsw_health: self.fsw_health.foreign(),
+        }
+    }
+
+    /// The re-pin rule on both subscriptions, for a restarted FSW (once the dead one's
+    /// publishers are gone); says each new pin and returns how many there were.
+    pub(crate) fn repin(&mut self, log: &mut EventLog) -> u64 {
+        let pins = [
+            (Topic::ActuatorCommand, self.commands.pin_peer()),
+            (Topic::FswHealth, self.fsw_health.pin_peer()),
+        ];
+        let mut new = 0;
+        for (topic, pin) in pins {
+            if pin == (PeerPin::Pinned { new: true }) {
+                new += 1;
+                log.say(format!(
+                    "plant: {}: the FSW's publisher pinned before is gone; its one successor is pinned (a restarted FSW)",
+                    topic.name()
+                ));
+            }
+        }
+        new
     }
 }
 
@@ -292,6 +336,8 @@ impl<'a, N: BusNode, M: PlantModel> PlantCycle<'a, N, M> {
             self.send_heartbeat(&h)?;
         }
 
+        self.note_foreign();
+
         // Never integrated below ground: the frame is answered and recorded, the flight ends.
         if sent.alt_ft < 0.0 {
             return Ok(Some(format!(
@@ -331,6 +377,39 @@ impl<'a, N: BusNode, M: PlantModel> PlantCycle<'a, N, M> {
             }
         }
         Ok(None)
+    }
+
+    /// Counts the samples of foreign publishers dropped so far; says the first per topic.
+    fn note_foreign(&mut self) {
+        let now = self.ep.foreign();
+        let before = self.stats.foreign_samples;
+        if now == before {
+            return;
+        }
+        for (topic, b, n) in [
+            (
+                Topic::ActuatorCommand,
+                before.actuator_command,
+                now.actuator_command,
+            ),
+            (Topic::FswHealth, before.fsw_health, now.fsw_health),
+        ] {
+            if b == 0 && n > 0 {
+                self.log.say(format!(
+                    "plant: warning: a sample on {} from a publisher other than the FSW's pinned one was dropped (counted in foreign_samples; said once per topic)",
+                    topic.name()
+                ));
+            }
+        }
+        self.stats.foreign_samples = now;
+    }
+
+    /// A restarted FSW, while the FSW is lost: the re-pin rule (it reads iceoryx2's node
+    /// registry), counted in `peer_repins`.
+    pub(crate) fn repin_if_lost(&mut self) {
+        if self.watch.is_lost() {
+            self.stats.peer_repins += self.ep.repin(&mut self.log);
+        }
     }
 
     /// What the plant's heartbeat says about the FSW: `frames_rejected` by the checks, plus

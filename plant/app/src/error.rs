@@ -15,8 +15,9 @@ pub enum PlantAppError {
     /// Opening an endpoint, a publish the bus refused, a receive that failed.
     #[error("plant: {0}")]
     Bus(#[from] BusError),
-    #[error("plant: the FSW did not connect within {timeout_s:.1} s")]
-    NotConnected { timeout_s: f64 },
+    /// `why`: empty, or why no peer could be pinned ([`zulu_bus::unpinned_why`]).
+    #[error("plant: the FSW did not connect within {timeout_s:.1} s{why}")]
+    NotConnected { timeout_s: f64, why: String },
     #[error("plant: event log: {0}")]
     EventLog(#[source] io::Error),
     #[error("plant: cannot record {what} into {}: {source}", dir.display())]

@@ -24,7 +24,7 @@ mod run;
 pub mod wait;
 
 pub use error::PlantAppError;
-pub use run::{run_plant, run_plant_clocked, run_plant_tapped, PlantStats};
+pub use run::{run_plant, run_plant_clocked, run_plant_tapped, ForeignFromFsw, PlantStats};
 
 use zulu_msgs::{ActuatorCommand, PlantTruth, SensorFrame};
 /// The model's error ([`PlantModel::step_frame`]), re-exported for models outside the plant

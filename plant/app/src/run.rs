@@ -7,8 +7,8 @@ use std::path::Path;
 use zulu_bus::{BusNode, BusRejects};
 use zulu_msgs::{ActuatorCommand, NodeId, NodeState};
 use zulu_runtime::config::Mode;
-pub use zulu_runtime::stats::PlantStats;
 use zulu_runtime::stats::{write_stats, PLANT_STATS_FILE};
+pub use zulu_runtime::stats::{ForeignFromFsw, PlantStats};
 use zulu_runtime::{
     by_topic, current_nice, handshake, make_realtime, next_message, pin_current_thread,
     stop_requested, Clock, EventLog, HealthReporter, LockstepPace, LoopConfig, MonitorTap,
@@ -122,12 +122,15 @@ pub(crate) fn set_up<'a, N: BusNode, M: PlantModel>(
     for w in &stats.rt.warnings {
         log.say(format!("plant: warning: {w}"));
     }
-    let ep = PlantEndpoints::<N>::open(node, lc)?;
-    // Start-up handshake: a frame sent before the FSW subscribes would be lost.
+    let mut ep = PlantEndpoints::<N>::open(node, lc)?;
+    // Start-up handshake: a frame sent before the FSW subscribes would be lost, and the FSW's
+    // two publishers are pinned (the only ones obeyed from now on: "Peers" in the zulu_bus
+    // docs).
     let deadline = clock.now_ns() + lc.connect_timeout_ns;
-    if handshake(clock, deadline, || ep.connected().then_some(())).is_none() {
+    if handshake(clock, deadline, || ep.connect().then_some(())).is_none() {
         return Err(PlantAppError::NotConnected {
             timeout_s: lc.connect_timeout_ns as f64 * 1e-9,
+            why: ep.unpinned_why(),
         });
     }
     let records = PlantRecorders::spawn(out, lc.mode)?;
@@ -195,6 +198,7 @@ pub(crate) fn tear_down<N: BusNode, M: PlantModel>(
     stats.bus_rejected =
         by_topic([&ep.command_rejects, &ep.health_rejects].map(|r| (r.topic(), r.counts())));
     stats.bus_rejected_total = stats.bus_rejected.values().map(BusRejects::total).sum();
+    stats.foreign_samples = ep.foreign();
 
     log.finish();
     // The error names the file (a dead writer ends the flight) and how far the flight got.

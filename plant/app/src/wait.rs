@@ -80,7 +80,9 @@ impl PlantWait for LockstepWait {
             if cycle.watch.is_lost() {
                 // Integrating a frame without its answer would make the flight depend on
                 // wall-clock stalls: the plant says the FSW is lost and offers frame k again,
-                // so a restarted FSW, which never saw it, picks up.
+                // so a restarted FSW, which never saw it, picks up (its publishers pinned
+                // first, once the dead one's are gone).
+                cycle.repin_if_lost();
                 cycle.offer_again(&sent.frame)?;
             }
         }
@@ -126,6 +128,14 @@ impl PlantWait for RealtimeWait {
             Some(c) => c.map(Some),
             None => {
                 cycle.check_peer(&sent.frame, clock);
+                // A restarted FSW, looked at every peer_timeout_frames frames while it is
+                // lost (the re-pin reads iceoryx2's node registry).
+                if cycle
+                    .k
+                    .is_multiple_of(u64::from(lc.peer_timeout_frames.max(1)))
+                {
+                    cycle.repin_if_lost();
+                }
                 Ok(None)
             }
         }

@@ -1,15 +1,15 @@
 //! Publishers and subscribers of the ROS 2 transport.
 
-use std::collections::VecDeque;
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::{Duration, Instant};
 
 use ros2_client::dds::{Node, Publisher as RosPublisher, Subscription};
 use ros2_client::{ReadError, WriteError};
 
 use super::decode::Decoded;
 use super::matching::{Matches, NodeRef};
-use crate::{BusError, BusMessage, Publisher, Received, RejectCause, Subscriber};
+use crate::{
+    pin_rule, BusError, BusMessage, PeerPin, Publisher, Received, RejectCause, Subscriber,
+};
 use ros2_client::gid::Gid;
 use serde::{de::DeserializeOwned, Serialize};
 use zulu_msgs::WireCheck;
@@ -100,41 +100,40 @@ impl<M: BusMessage> Publisher<M> for Ros2Publisher<M> {
     }
 }
 
-/// How long a sample from a writer no node has declared yet waits for its identity (the
-/// writer's `ros_discovery_info` usually arrives within milliseconds of the match) before it is
-/// counted as foreign and dropped.
-pub const IDENTIFY_TIMEOUT: Duration = Duration::from_secs(2);
-
-/// Samples held while their writer's node is not known yet (preallocated: no allocation in
-/// `try_recv` unless more than this many arrive from unidentified writers).
-const PENDING_CAPACITY: usize = 64;
+/// Most samples one `take` drops as foreign before it returns `None`: a writer flooding the
+/// topic can delay the peer's samples by that much per call, never make the call spin
+/// without end (the caller polls again).
+const FOREIGN_PER_TAKE_MAX: usize = 64;
 
 /// Receives one message type from one ROS 2 topic; never blocks.
 ///
-/// A bus subscriber (from [`crate::BusNode::subscriber`]) accepts samples only from writers of
-/// the node that owns the topic ([`super::topic_source`]: `/zulu/plant` for sensor frames),
-/// known from `ros_discovery_info`: anything another node publishes on the topic (a ground
-/// tool, `ros2 topic pub`) is dropped and counted in [`Ros2Subscriber::foreign`], so it cannot
-/// reach the FSW or the plant. This is by node name, not authentication: a node that claims
-/// the name `/zulu/plant` is believed (DDS Security / SROS2 is the tool against that).
-/// Subscribers from [`super::Ros2Node::ros_subscriber`] take samples from anyone.
+/// A bus subscriber (from [`crate::BusNode::subscriber`]) takes samples only from its pinned
+/// peer, one DDS writer, by its GUID (the writer GUID RustDDS reports with each sample); see
+/// "Peers" in the crate docs. The candidates for the pin are the matched writers that
+/// `ros_discovery_info` places under the topic's owner node ([`super::topic_source`]:
+/// `/zulu/plant` for sensor frames): the node name only narrows who may be pinned (so a
+/// ground tool publishing on the topic from the start does not make the pin ambiguous); once
+/// a writer is pinned, another writer is foreign whatever node name it claims. Everything not
+/// from the pinned writer (a ground tool, `ros2 topic pub`, a node calling itself
+/// `/zulu/plant`) is dropped and counted in [`Ros2Subscriber::foreign`]. Without DDS
+/// Security a writer GUID is not authenticated either: `docs/security.md`.
+/// Subscribers from [`super::Ros2Node::ros_subscriber`] and the ground-command topic's take
+/// samples from anyone.
 ///
-/// Decoding never fails the reader (the subscription is typed [`Decoded<M>`]): a sample
-/// whose CDR is not an `M`, or whose flags are not 0/1, is handed over as
-/// [`Received::Rejected`] after the owner check, like any sample of its writer. Only a
-/// sample RustDDS refuses before decoding (an encapsulation other than CDR) comes without a
-/// writer; it is handed over as [`RejectCause::CdrEncapsulation`] without an owner check.
+/// Decoding never fails the reader (the subscription is typed [`Decoded<M>`]): a sample of
+/// the peer whose CDR is not an `M`, or whose flags are not 0/1, is handed over as
+/// [`Received::Rejected`]. Only a sample RustDDS refuses before decoding (an encapsulation
+/// other than CDR) comes without a writer; it is handed over as
+/// [`RejectCause::CdrEncapsulation`] without a peer check (nothing of it is used).
 pub struct Ros2Subscriber<M: DeserializeOwned + WireCheck + 'static> {
     topic: &'static str,
     inner: Subscription<Decoded<M>>,
     /// Keeps the node (its graph entry) alive while the endpoint is.
     _node: Arc<Mutex<Node>>,
     matches: Arc<Matches>,
+    /// The node whose writers may be pinned; `None`: an open subscriber.
     source: Option<NodeRef>,
-    /// Samples in arrival order not yet delivered (their writer may not be identified yet).
-    pending: VecDeque<(Gid, Decoded<M>, Instant)>,
-    /// Samples RustDDS refused before decoding, not handed over yet (they have no writer).
-    unattributed: u64,
+    pinned: Option<Gid>,
     foreign: u64,
 }
 
@@ -152,8 +151,7 @@ impl<M: DeserializeOwned + WireCheck + 'static> Ros2Subscriber<M> {
             _node: node,
             matches,
             source,
-            pending: VecDeque::with_capacity(PENDING_CAPACITY),
-            unattributed: 0,
+            pinned: None,
             foreign: 0,
         }
     }
@@ -171,59 +169,51 @@ impl<M: DeserializeOwned + WireCheck + 'static> Ros2Subscriber<M> {
         }
     }
 
-    /// The oldest sample not yet taken (from the topic's owner, for a bus subscriber): a
+    /// The oldest sample not yet taken (from the pinned writer, for a bus subscriber): a
     /// message, or a refused sample and its cause; `None` right now.
     pub fn take(&mut self) -> Result<Option<Received<M>>, BusError> {
-        let Some(source) = self.source else {
-            return match self.inner.take() {
-                Ok(sample) => Ok(sample.map(|(decoded, _info)| decoded.received())),
-                Err(e) => self
-                    .read_error(e)
-                    .map(|cause| Some(Received::Rejected(cause))),
-            };
-        };
-        loop {
-            match self.inner.take() {
-                Ok(Some((decoded, info))) => {
-                    self.pending
-                        .push_back((info.publisher_gid(), decoded, Instant::now()))
-                }
-                Ok(None) => break,
+        for _ in 0..=FOREIGN_PER_TAKE_MAX {
+            let (decoded, info) = match self.inner.take() {
+                Ok(Some(sample)) => sample,
+                Ok(None) => return Ok(None),
                 // RustDDS advanced past the refused sample: the next take goes on.
-                Err(e) => {
-                    self.read_error(e)?;
-                    self.unattributed += 1;
-                }
+                Err(e) => return self.read_error(e).map(|c| Some(Received::Rejected(c))),
+            };
+            if self.source.is_none() || Some(info.publisher_gid()) == self.pinned {
+                return Ok(Some(decoded.received()));
             }
-        }
-        if self.unattributed > 0 {
-            self.unattributed -= 1;
-            return Ok(Some(Received::Rejected(RejectCause::CdrEncapsulation)));
-        }
-        // The oldest sample from the owner goes out; samples of another node are dropped;
-        // samples of a writer nobody has declared yet wait (without holding up the owner's:
-        // order matters within one writer, and all samples of one writer share its state).
-        let mut i = 0;
-        while let Some((writer, _, arrived)) = self.pending.get(i) {
-            match self.matches.writer_is_from(*writer, source) {
-                Some(true) => {
-                    return Ok(self
-                        .pending
-                        .remove(i)
-                        .map(|(_, decoded, _)| decoded.received()))
-                }
-                None if arrived.elapsed() < IDENTIFY_TIMEOUT => i += 1,
-                Some(false) | None => {
-                    self.pending.remove(i);
-                    self.foreign += 1;
-                }
-            }
+            self.foreign += 1;
         }
         Ok(None)
     }
 
-    /// Samples dropped because another node than the topic's owner published them (or their
-    /// writer stayed unidentified for [`IDENTIFY_TIMEOUT`]).
+    /// Applies the pinning rule (see "Peers" in the crate docs): the pinned writer is gone
+    /// once DDS discovery no longer matches it (lost writer or participant: a participant
+    /// killed without saying goodbye goes only when its lease expires).
+    pub fn pin_peer(&mut self) -> PeerPin {
+        let Some(source) = self.source else {
+            return PeerPin::Open;
+        };
+        let facts = self
+            .matches
+            .pin_facts(self.inner.guid(), self.pinned, source);
+        let (pinned, state) = pin_rule(
+            self.pinned,
+            !facts.pinned_matched,
+            facts.candidates,
+            facts.first_candidate,
+        );
+        self.pinned = pinned;
+        state
+    }
+
+    /// The pinned writer, if any.
+    pub fn pinned_writer(&self) -> Option<Gid> {
+        self.pinned
+    }
+
+    /// Samples dropped because a writer other than the pinned one sent them (or none was
+    /// pinned yet).
     pub fn foreign(&self) -> u64 {
         self.foreign
     }
@@ -234,8 +224,7 @@ impl<M: DeserializeOwned + WireCheck + 'static> Ros2Subscriber<M> {
     }
 
     /// Remote publishers matched right now (same topic and type, compatible QoS); for a bus
-    /// subscriber only those of the topic's owner, so a start-up handshake on this count
-    /// waits until the owner is identified and its samples will be accepted.
+    /// subscriber only those of the topic's owner node (the candidates for the pin).
     pub fn matched_publishers(&self) -> usize {
         match self.source {
             Some(source) => self.matches.writers_of_from(self.inner.guid(), source),
@@ -251,5 +240,13 @@ impl<M: BusMessage> Subscriber<M> for Ros2Subscriber<M> {
 
     fn publisher_count(&self) -> usize {
         self.matched_publishers()
+    }
+
+    fn pin_peer(&mut self) -> PeerPin {
+        Ros2Subscriber::pin_peer(self)
+    }
+
+    fn foreign(&self) -> u64 {
+        Ros2Subscriber::foreign(self)
     }
 }

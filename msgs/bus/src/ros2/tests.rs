@@ -14,14 +14,14 @@ use super::standard::{
     Vector3Stamped,
 };
 use super::*;
-use crate::{BusMessage, BusNode, Publisher, Subscriber, Topic};
+use crate::{BusMessage, BusNode, PeerPin, Publisher, Subscriber, Topic};
 
-/// A domain id for test `index` (0..14) of this test process: tests of one process differ by
+/// A domain id for test `index` (0..18) of this test process: tests of one process differ by
 /// index, concurrent test processes (parallel `cargo test` of several crates) by their pid.
-/// Range 10..=191, below the pytest suite's 210..=232.
+/// Range 10..=189, below the pytest suite's 210..=232.
 fn test_domain(index: u16) -> u16 {
-    assert!(index < 14);
-    10 + (std::process::id() % 13) as u16 * 14 + index
+    assert!(index < 18);
+    10 + (std::process::id() % 10) as u16 * 18 + index
 }
 
 /// `T::default()` with every number replaced by a distinct value (counter-based, small enough
@@ -95,7 +95,7 @@ fn bus_round_trip<M: BusMessage + PartialEq>(domain: u16, topic: Topic) {
     let mut tx = tx_node.publisher::<M>(topic).unwrap();
     let mut rx = rx_node.subscriber::<M>(topic).unwrap();
     wait_for(&format!("{topic:?} to match"), DISCOVERY_TIMEOUT, || {
-        tx.subscriber_count() > 0 && rx.publisher_count() > 0
+        tx.subscriber_count() > 0 && rx.pin_peer().is_ready()
     });
     let sent: Vec<M> = (0..3).map(|i| distinct::<M>(i * 1000)).collect();
     assert_ne!(sent[0], M::default());
@@ -159,7 +159,7 @@ fn domains_isolate_runs() {
     let mut rx_same = c.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
     // Once the same-domain reader has matched, discovery has run; the other domain's must not.
     wait_for("same-domain match", DISCOVERY_TIMEOUT, || {
-        rx_same.publisher_count() > 0
+        rx_same.pin_peer().is_ready()
     });
     wait_for("writer sees the reader", DISCOVERY_TIMEOUT, || {
         tx.subscriber_count() > 0
@@ -169,6 +169,7 @@ fn domains_isolate_runs() {
         rx_same.try_recv().unwrap().map(valid).is_some()
     });
     assert_eq!(rx_other.publisher_count(), 0);
+    assert_eq!(rx_other.pin_peer(), PeerPin::Unpinned { candidates: 0 });
     assert_eq!(tx.subscriber_count(), 1);
     assert_eq!(rx_other.try_recv().unwrap().map(valid), None);
 }
@@ -320,9 +321,9 @@ fn lockstep_ping_pong_never_fills_the_window() {
         .unwrap();
     wait_for("both topics to match", DISCOVERY_TIMEOUT, || {
         frames.subscriber_count() > 0
-            && frames_in.publisher_count() > 0
+            && frames_in.pin_peer().is_ready()
             && cmds.subscriber_count() > 0
-            && cmds_in.publisher_count() > 0
+            && cmds_in.pin_peer().is_ready()
     });
     for k in 0..2000u64 {
         let frame = SensorFrame {
@@ -353,11 +354,12 @@ fn lockstep_ping_pong_never_fills_the_window() {
     assert_eq!((frames.dropped(), cmds.dropped()), (0, 0));
 }
 
-/// Another node publishing on a bus topic (a ground tool, `ros2 topic pub`) cannot reach the
-/// subscriber: its samples are dropped and counted, the owner's still arrive in order, and the
-/// handshake count only counts the owner.
+/// Another node publishing on a bus topic from the start (a ground tool, `ros2 topic pub`) is
+/// no candidate for the pin, and after the pin no writer but the pinned one reaches the
+/// subscriber, a later node that calls itself `/zulu/plant` included: their samples are
+/// dropped and counted, the plant's still arrive in order.
 #[test]
-fn bus_subscribers_take_only_the_topic_owners_samples() {
+fn bus_subscribers_take_only_the_pinned_writers_samples() {
     let domain = test_domain(10);
     let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
     let mut intruder = Ros2Node::open(Ros2Config::new("ground").with_domain_id(domain)).unwrap();
@@ -368,9 +370,10 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
     wait_for("the intruder to match", DISCOVERY_TIMEOUT, || {
         forged.subscriber_count() > 0
     });
-    // Matched, but not the owner: it does not count for the handshake.
+    // Matched, but not under the owner's name: no candidate.
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(rx.publisher_count(), 0);
+    assert_eq!(rx.pin_peer(), PeerPin::Unpinned { candidates: 0 });
     let bogus = SensorFrame {
         seq: 1_000_000_000,
         ..SensorFrame::default()
@@ -379,13 +382,27 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
 
     let mut plant = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
     let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+    wait_for("the plant's writer pinned", DISCOVERY_TIMEOUT, || {
+        rx.pin_peer().is_ready() && tx.subscriber_count() > 0
+    });
+    let pinned = rx.pinned_writer();
+    assert!(pinned.is_some());
+    // A node that merely names itself /zulu/plant, after the pin.
+    let mut impostor_node =
+        Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+    let mut impostor = impostor_node
+        .publisher::<SensorFrame>(Topic::SensorFrame)
+        .unwrap();
     wait_for(
-        "the plant to be the one publisher counted",
+        "the impostor identified as /zulu/plant",
         DISCOVERY_TIMEOUT,
-        || rx.publisher_count() == 1 && tx.subscriber_count() > 0,
+        || rx.publisher_count() == 2 && impostor.subscriber_count() > 0,
     );
+    assert_eq!(rx.pin_peer(), PeerPin::Pinned { new: false });
+    assert_eq!(rx.pinned_writer(), pinned, "a live pinned writer is kept");
     let mut got = Vec::new();
     for k in 0..5u64 {
+        impostor.publish(&SensorFrame { seq: k, ..bogus }).unwrap();
         tx.publish(&SensorFrame {
             seq: k,
             ..SensorFrame::default()
@@ -395,13 +412,76 @@ fn bus_subscribers_take_only_the_topic_owners_samples() {
     }
     wait_for("5 frames from the plant", DISCOVERY_TIMEOUT, || {
         while let Some(m) = rx.try_recv().unwrap().map(valid) {
-            got.push(m.seq);
+            got.push(m);
         }
-        got.len() >= 5 && rx.foreign() >= 6
+        got.len() >= 5 && rx.foreign() >= 11
     });
-    assert_eq!(got, vec![0, 1, 2, 3, 4]);
-    assert_eq!(rx.foreign(), 6, "the six forged frames are counted");
-    assert_eq!(rx.publisher_count(), 1);
+    assert_eq!(
+        got.iter().map(|m| m.seq).collect::<Vec<_>>(),
+        vec![0, 1, 2, 3, 4]
+    );
+    assert!(got.iter().all(|m| m.nav_alt_ft == 0.0 && m.seq < 5));
+    assert_eq!(
+        rx.foreign(),
+        11,
+        "the first forged frame, five more and the impostor's five"
+    );
+}
+
+/// Two writers under the owner's name at the first pin: none is pinned (no guess) until one
+/// is left; then that one, and after it has gone (its node closed) the one new writer is
+/// pinned at the next pin.
+#[test]
+fn the_pin_needs_one_candidate_and_a_gone_writer_is_replaced() {
+    let domain = test_domain(14);
+    let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
+    let mut rx = fsw.subscriber::<Health>(Topic::PlantHealth).unwrap();
+    let open_plant = || {
+        let mut n = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+        let p = n.publisher::<Health>(Topic::PlantHealth).unwrap();
+        (n, p)
+    };
+    let (a_node, a) = open_plant();
+    let (b_node, mut b) = open_plant();
+    wait_for("two plant writers identified", DISCOVERY_TIMEOUT, || {
+        rx.publisher_count() == 2
+    });
+    assert_eq!(rx.pin_peer(), PeerPin::Unpinned { candidates: 2 });
+    drop((a, a_node));
+    wait_for("one plant writer left pinned", DISCOVERY_TIMEOUT, || {
+        rx.pin_peer() == PeerPin::Pinned { new: true }
+    });
+    wait_for("b sees the reader", DISCOVERY_TIMEOUT, || {
+        b.subscriber_count() > 0
+    });
+    let beat = |seq| Health {
+        seq,
+        ..Health::default()
+    };
+    b.publish(&beat(1)).unwrap();
+    let mut got = None;
+    wait_for("b's heartbeat", DISCOVERY_TIMEOUT, || {
+        got = rx.try_recv().unwrap();
+        got.is_some()
+    });
+    assert_eq!(got, Some(crate::Received::Message(beat(1))));
+    drop((b, b_node));
+    let (_c_node, mut c) = open_plant();
+    wait_for(
+        "the new writer pinned in b's place",
+        DISCOVERY_TIMEOUT,
+        || rx.pin_peer() == PeerPin::Pinned { new: true },
+    );
+    wait_for("c sees the reader", DISCOVERY_TIMEOUT, || {
+        c.subscriber_count() > 0
+    });
+    c.publish(&beat(2)).unwrap();
+    let mut got = None;
+    wait_for("c's heartbeat", DISCOVERY_TIMEOUT, || {
+        got = rx.try_recv().unwrap();
+        got.is_some()
+    });
+    assert_eq!(got, Some(crate::Received::Message(beat(2))));
 }
 
 /// The ground-command topic is the one a foreign node publishes by design: the FSW's
@@ -421,6 +501,7 @@ fn ground_commands_come_from_a_foreign_node() {
     wait_for("the ground station to match", DISCOVERY_TIMEOUT, || {
         tx.subscriber_count() > 0 && rx.publisher_count() > 0
     });
+    assert_eq!(rx.pin_peer(), PeerPin::Open);
     let sent: Vec<GroundCommand> = (0..3).map(|i| distinct::<GroundCommand>(i * 100)).collect();
     for m in &sent {
         tx.publish(m).unwrap();
@@ -616,4 +697,135 @@ impl zulu_msgs::WireCheck for RawFrame {
 
 impl RosType for RawFrame {
     const ROS_TYPE: &'static str = <SensorFrame as BusMessage>::ROS_TYPE;
+}
+
+/// Without the `dds-security` feature a keystore is refused at open, never ignored.
+#[cfg(not(feature = "dds-security"))]
+#[test]
+fn a_keystore_without_dds_security_is_refused() {
+    let cfg = Ros2Config::new("fsw")
+        .with_domain_id(test_domain(15))
+        .with_keystore("/nonexistent/keystore");
+    let e = Ros2Node::open(cfg).err().expect("refused").to_string();
+    assert!(e.contains("cargo feature dds-security"), "{e}");
+}
+
+/// DDS Security (feature `dds-security`), with a keystore made by make_keystore.sh: the
+/// plant's and the FSW's authenticated participants carry the bus; a participant without
+/// security (whatever node name it claims) is never matched and delivers nothing; a
+/// participant of another keystore (another CA) neither; and an authenticated node that is
+/// not the plant may not even create a sensor-frame publisher (its signed permissions).
+#[cfg(feature = "dds-security")]
+mod dds_security {
+    use super::*;
+    use std::path::{Path, PathBuf};
+
+    fn keystore(name: &str, nodes: &[&str]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("zulu_keystore_{name}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("security/make_keystore.sh");
+        let out = std::process::Command::new("bash")
+            .arg(&script)
+            .arg(&dir)
+            .args(nodes)
+            .output()
+            .expect("run make_keystore.sh");
+        assert!(
+            out.status.success(),
+            "make_keystore.sh: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    }
+
+    fn secure(node: &str, domain: u16, ks: &Path) -> Ros2Node {
+        Ros2Node::open(
+            Ros2Config::new(node)
+                .with_domain_id(domain)
+                .with_keystore(ks),
+        )
+        .unwrap_or_else(|e| panic!("secure node {node}: {e}"))
+    }
+
+    #[test]
+    fn only_authenticated_permitted_participants_reach_the_bus() {
+        let domain = test_domain(16);
+        let ks = keystore("main", &["plant", "fsw", "intruder"]);
+        let other_ks = keystore("other", &["plant"]);
+        let mut fsw = secure("fsw", domain, &ks);
+        let mut plant = secure("plant", domain, &ks);
+        let mut rx = fsw.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
+        let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        // Without security, and with another CA's identity, both calling themselves plant.
+        let mut plain = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
+        let mut plain_tx = plain.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        let mut alien = secure("plant", domain, &other_ks);
+        let mut alien_tx = alien.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
+        wait_for("the secure plant pinned", DISCOVERY_TIMEOUT, || {
+            rx.pin_peer().is_ready() && tx.subscriber_count() > 0
+        });
+        let sent: Vec<SensorFrame> = (0..3).map(|i| distinct::<SensorFrame>(i * 100)).collect();
+        for m in &sent {
+            tx.publish(m).unwrap();
+            let _ = plain_tx.publish(m);
+            let _ = alien_tx.publish(m);
+        }
+        let mut got = Vec::new();
+        wait_for("3 frames over DDS Security", DISCOVERY_TIMEOUT, || {
+            while let Some(m) = rx.try_recv().unwrap() {
+                got.push(m);
+            }
+            got.len() >= 3
+        });
+        assert_eq!(got, sent, "encrypted and intact");
+        // Given time to match, the unauthenticated ones never did: nothing of theirs arrived.
+        std::thread::sleep(Duration::from_secs(2));
+        for m in &sent {
+            let _ = plain_tx.publish(m);
+            let _ = alien_tx.publish(m);
+        }
+        std::thread::sleep(Duration::from_millis(500));
+        assert_eq!(rx.try_recv().unwrap(), None);
+        assert_eq!(
+            rx.foreign(),
+            0,
+            "their samples never even reached the reader"
+        );
+        assert_eq!(
+            rx.publisher_count(),
+            1,
+            "only the authenticated plant matched"
+        );
+        assert_eq!(plain_tx.subscriber_count(), 0);
+        assert_eq!(alien_tx.subscriber_count(), 0);
+        // Authenticated, but its permissions deny publishing the plant's topics.
+        let mut intruder = secure("intruder", domain, &ks);
+        let refused = intruder
+            .publisher::<SensorFrame>(Topic::SensorFrame)
+            .err()
+            .expect("a node the permissions deny created a sensor-frame publisher")
+            .to_string();
+        assert!(refused.contains("security"), "{refused}");
+        // What it is allowed: watching.
+        assert!(intruder
+            .subscriber::<SensorFrame>(Topic::SensorFrame)
+            .is_ok());
+        let _ = std::fs::remove_dir_all(ks);
+        let _ = std::fs::remove_dir_all(other_ks);
+    }
+
+    #[test]
+    fn a_missing_enclave_is_refused_with_its_path() {
+        let ks = keystore("partial", &["plant"]);
+        let e = Ros2Node::open(
+            Ros2Config::new("fsw")
+                .with_domain_id(test_domain(17))
+                .with_keystore(&ks),
+        )
+        .err()
+        .expect("refused")
+        .to_string();
+        assert!(e.contains("enclaves/zulu/fsw"), "{e}");
+        let _ = std::fs::remove_dir_all(ks);
+    }
 }
