@@ -119,7 +119,7 @@ pub fn poll_until<T>(
             return Some(v);
         }
         spins = spins.wrapping_add(1);
-        if spins % 64 == 0 {
+        if spins.is_multiple_of(64) {
             if clock.now_ns() >= deadline_ns || stop_requested() {
                 return None;
             }
@@ -213,7 +213,7 @@ pub fn poll_rt<T>(
             return Some(v);
         }
         spins = spins.wrapping_add(1);
-        if spins % 16 != 0 {
+        if !spins.is_multiple_of(16) {
             clock.pause();
             continue;
         }

@@ -215,7 +215,7 @@ impl<T: RecordRow> RecordSink<T> {
                 return false;
             }
             spins = spins.wrapping_add(1);
-            if spins % 64 == 0 && started.elapsed() >= LOSSLESS_WAIT_LIMIT {
+            if spins.is_multiple_of(64) && started.elapsed() >= LOSSLESS_WAIT_LIMIT {
                 self.failed = true;
                 self.stalled_s = Some(started.elapsed().as_secs_f64());
                 self.dropped += 1;
@@ -315,7 +315,7 @@ fn write_rows<T: RecordRow, W: Write>(
             out.write_all(&buf)?;
             rows += 1;
             any = true;
-            if rows % FLUSH_CHECK_ROWS == 0 && last_flush.elapsed() >= flush_period {
+            if rows.is_multiple_of(FLUSH_CHECK_ROWS) && last_flush.elapsed() >= flush_period {
                 out.flush()?;
                 last_flush = Instant::now();
             }

@@ -280,7 +280,7 @@ mod tests {
         fn peer_lost(&mut self) {}
         fn ground_command(&mut self, cmd: &GroundCommand) -> Option<GroundVerdict> {
             self.events.push(format!("ground {}", cmd.seq));
-            Some(if cmd.seq % 2 == 0 {
+            Some(if cmd.seq.is_multiple_of(2) {
                 Ok(GroundAction::EnterSafeMode)
             } else {
                 Err(GroundRejection::Duplicate)

@@ -50,7 +50,7 @@ fn gimbal_value(rng: &mut Rng, p: &SixDof, slot: usize, pitch: bool) -> f64 {
             edges.extend([mount + d, mount - d]);
         }
         // Mostly across the engine's travel, its tolerance included.
-        if rng.next() % 4 != 0 {
+        if !rng.next().is_multiple_of(4) {
             let d = e.max_deflection_rad + 1.5e-6;
             return rng.uniform(mount - d, mount + d);
         }
@@ -78,13 +78,13 @@ fn command(rng: &mut Rng, p: &SixDof) -> ActuatorCommand {
     }
     for j in 0..RCS_JETS {
         let edge = rng.pick(&[1.0, -1.0, 0.0, 1.0 + 1e-12, -1.0 - 1e-12]);
-        c.rcs_throttle[j] = if rng.next() % 2 == 0 {
+        c.rcs_throttle[j] = if rng.next().is_multiple_of(2) {
             edge
         } else {
             rng.uniform(-1.05, 1.05)
         };
     }
-    if rng.next() % 50 == 0 {
+    if rng.next().is_multiple_of(50) {
         c.gimbal_yaw_cmd_rad[(rng.next() % 3) as usize] = f64::NAN;
     }
     c
