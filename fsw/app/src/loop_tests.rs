@@ -311,17 +311,32 @@ fn real_time_deadlines_overruns_skipped_frames_and_peer_loss_on_a_manual_clock()
 }
 
 #[test]
-fn a_receive_error_ends_the_loop_with_the_bus_error() {
+fn a_receive_error_or_a_malformed_frame_is_counted_and_the_loop_goes_on() {
     let bus = MemBus::new(16);
     let clock = ManualClock::new(T0_NS, POLL_STEP_NS);
-    let _plant = Plant::open(&bus);
+    let mut plant = Plant::open(&bus);
     let lc = loop_config(Mode::Lockstep, |_| {});
     let out = out_dir("bus_error");
     let mut fc = Stub::new(&clock);
     let mut c = cycle(&bus, &mut fc, &lc, &out, &clock);
+    // A frame whose flag byte is 2 (no bool): refused by the wire check, counted by cause,
+    // never stepped; the wait goes on to its frame timeout.
+    let mut bad = frame(0);
+    bad.engine_on[0] = zulu_msgs::Flag::from_byte(2);
+    plant.sensors.publish(&bad).unwrap();
+    let w = LockstepWait.wait(&mut c, &clock).unwrap();
+    assert_eq!(w.wake, Wake::Timeout);
+    assert_eq!(c.ep.sensor_rejects.counts().invalid_flag, 1);
+    // A transport that fails every receive: counted, not fatal either.
     bus.break_topic(Topic::SensorFrame);
-    let e = LockstepWait.wait(&mut c, &clock).unwrap_err();
-    assert!(matches!(e, crate::FswAppError::Bus(_)), "{e}");
+    let w = LockstepWait.wait(&mut c, &clock).unwrap();
+    assert_eq!(w.wake, Wake::Timeout);
+    assert!(c.ep.sensor_rejects.counts().receive_failed > 0);
+    let stats = tear_down(c, "test over".into(), &out, &clock).unwrap();
+    let sensor = &stats.bus_rejected[Topic::SensorFrame.name()];
+    assert_eq!(sensor.invalid_flag, 1);
+    assert!(sensor.receive_failed > 0);
+    assert_eq!(stats.frames_stepped, 0);
     let _ = std::fs::remove_dir_all(out);
 }
 
