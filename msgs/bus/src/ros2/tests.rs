@@ -538,13 +538,13 @@ fn take_outcomes<M: BusMessage>(
     got
 }
 
-/// Malformed samples on a bus topic never fail the subscriber. From the topic's owner (a
-/// writer of `/zulu/plant`, of another Rust type under the topic's type name), a truncated
-/// payload and a flag byte of 2 are handed over as rejections with their cause, between the
-/// owner's valid frames; from a bare DDS writer, a sample in an encapsulation other than
-/// CDR is refused by RustDDS before decoding and handed over as such (no writer to check);
-/// a truncated sample from another node is foreign, dropped by the owner check before it is
-/// decoded into anything counted against the topic.
+/// Malformed samples on a bus topic never fail the subscriber. From the pinned peer (the
+/// one writer of `/zulu/plant` on the topic, of another Rust type under the topic's type
+/// name), a truncated payload and a flag byte of 2 are handed over as rejections with their
+/// cause, between the peer's valid frames; from a bare DDS writer, a sample in an
+/// encapsulation other than CDR is refused by RustDDS before decoding and handed over as such
+/// (no writer to check); a truncated sample from another writer is foreign, dropped by the
+/// peer check before it is decoded into anything counted against the topic.
 #[test]
 fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() {
     use crate::{Received, RejectCause};
@@ -553,8 +553,8 @@ fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() 
     let mut fsw = Ros2Node::open(Ros2Config::new("fsw").with_domain_id(domain)).unwrap();
     let mut plant = Ros2Node::open(Ros2Config::new("plant").with_domain_id(domain)).unwrap();
     let mut rx = fsw.subscriber::<SensorFrame>(Topic::SensorFrame).unwrap();
-    let mut tx = plant.publisher::<SensorFrame>(Topic::SensorFrame).unwrap();
-    // A second writer of the owner's node whose bytes are whatever the test says.
+    // The owner's one writer of the topic (the subscriber pins it), whose bytes are whatever
+    // the test says: valid frames and malformed ones from the pinned peer itself.
     let mut owner_raw = plant
         .ros_publisher::<RawFrame>(Topic::SensorFrame.name())
         .unwrap();
@@ -570,13 +570,17 @@ fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() 
         <SensorFrame as BusMessage>::ROS_TYPE,
     )
     .unwrap();
-    wait_for("every writer to match", DISCOVERY_TIMEOUT, || {
-        rx.publisher_count() == 2
-            && tx.subscriber_count() > 0
-            && owner_raw.matched_subscribers() > 0
-            && xml.matched() > 0
-            && stranger.matched() > 0
-    });
+    wait_for(
+        "every writer to match, the owner's pinned",
+        DISCOVERY_TIMEOUT,
+        || {
+            rx.publisher_count() == 1
+                && rx.pin_peer().is_ready()
+                && owner_raw.matched_subscribers() > 0
+                && xml.matched() > 0
+                && stranger.matched() > 0
+        },
+    );
     let frame = |seq| SensorFrame {
         seq,
         stage: 1,
@@ -589,11 +593,10 @@ fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() 
     assert_eq!(flag_two[200..203], [1, 0, 0]);
     flag_two[201] = 2;
 
-    tx.publish(&frame(0)).unwrap();
+    owner_raw.send(RawFrame(cdr_payload(&frame(0)))).unwrap();
     owner_raw.send(RawFrame(valid[..50].to_vec())).unwrap();
     owner_raw.send(RawFrame(flag_two)).unwrap();
-    tx.publish(&frame(2)).unwrap();
-    // In order per writer (DDS orders nothing across two writers).
+    owner_raw.send(RawFrame(cdr_payload(&frame(2)))).unwrap();
     let got = take_outcomes(&mut rx, 4);
     let messages: Vec<_> = got.iter().filter_map(|r| r.message()).collect();
     assert_eq!(messages, [frame(0), frame(2)], "{got:?}");
@@ -615,7 +618,7 @@ fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() 
         take_outcomes(&mut rx, 1),
         [Received::Rejected(RejectCause::CdrEncapsulation)]
     );
-    // A stranger's truncated sample: held for the writer's identity, then foreign.
+    // A stranger's truncated sample: not the pinned writer's, so foreign before it is decoded.
     stranger.write(&valid[..7]).unwrap();
     wait_for(
         "the stranger's sample to be foreign",
@@ -629,7 +632,7 @@ fn malformed_samples_on_a_bus_topic_are_refused_by_cause_and_the_flow_goes_on() 
             rx.foreign() == 1
         },
     );
-    tx.publish(&frame(3)).unwrap();
+    owner_raw.send(RawFrame(cdr_payload(&frame(3)))).unwrap();
     assert_eq!(take_outcomes(&mut rx, 1), [Received::Message(frame(3))]);
 }
 
