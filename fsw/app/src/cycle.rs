@@ -331,14 +331,24 @@ impl<'a, N: BusNode, F: FlightComputer> FswCycle<'a, N, F> {
         &mut self,
         clock: &impl Clock,
     ) -> Result<Option<SensorFrame>, FswAppError> {
-        let now_ns = clock.now_ns();
+        // The clock bound is taken at the end of the FSW's lead: the FSW is released
+        // `fsw_lead` before the plant's frame k and waits for that frame from then, so a frame
+        // is never refused for being seen within that lead of its release; one numbered
+        // beyond it is still one the plant cannot have sent.
+        let released_by_ns = clock.now_ns().saturating_add(self.lc.fsw_lead_ns);
         let mut latest = None;
         while let Some(f) = next_message(
             &mut self.ep.sensors,
             &mut self.ep.sensor_rejects,
             Some(&mut self.log),
         ) {
-            match frame_slot(f.seq, self.k, now_ns, self.lc.epoch_ns, self.lc.frame_ns) {
+            match frame_slot(
+                f.seq,
+                self.k,
+                released_by_ns,
+                self.lc.epoch_ns,
+                self.lc.frame_ns,
+            ) {
                 FrameSlot::Late => self.stats.frames_skipped += 1,
                 FrameSlot::AheadOfClock => self.stats.frames_ahead_of_clock += 1,
                 FrameSlot::Due => {

@@ -24,7 +24,9 @@ const MS: u64 = 1_000_000;
 const POLL_STEP_NS: u64 = 1_000;
 const T0_NS: u64 = 1_000 * MS;
 
-/// Echoes each frame; its step costs `step_cost_ns` of the manual clock.
+/// Accepts and echoes each frame (its telemetry says so, as the flight software's does: the
+/// loop takes a frame's seq and stamp from there); its step costs `step_cost_ns` of the
+/// manual clock.
 struct Stub<'c> {
     clock: &'c ManualClock,
     step_cost_ns: u64,
@@ -49,6 +51,8 @@ impl FlightComputer for Stub<'_> {
     fn step(&mut self, frame: &SensorFrame) -> ActuatorCommand {
         self.clock.advance(self.step_cost_ns);
         self.tlm.seq = frame.seq;
+        self.tlm.stamp = frame.stamp;
+        self.tlm.frames_accepted += 1;
         ActuatorCommand {
             seq: frame.seq,
             stamp: frame.stamp,
