@@ -37,15 +37,15 @@ fn the_shared_memory_layout_is_the_one_of_the_bool_messages() {
 
     assert_eq!(
         (size_of::<FswTelemetry>(), align_of::<FswTelemetry>()),
-        (304, 8)
+        (312, 8)
     );
     assert_eq!(offset_of!(FswTelemetry, phase), 16);
     assert_eq!(offset_of!(FswTelemetry, safe_mode), 17);
     assert_eq!(offset_of!(FswTelemetry, alpha_est_rad), 24);
     assert_eq!(offset_of!(FswTelemetry, consecutive_bad), 160);
     assert_eq!(offset_of!(FswTelemetry, overruns), 168);
-    assert_eq!(offset_of!(FswTelemetry, ground_rejected_stale), 288);
-    assert_eq!(offset_of!(FswTelemetry, ground_safe_hold), 296);
+    assert_eq!(offset_of!(FswTelemetry, ground_rejected_stale), 296);
+    assert_eq!(offset_of!(FswTelemetry, ground_safe_hold), 304);
 
     assert_eq!(
         (size_of::<GroundCommand>(), align_of::<GroundCommand>()),
