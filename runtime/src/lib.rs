@@ -39,11 +39,12 @@ pub use loop_config::{LoopConfig, Role};
 pub use monitor_tap::{MonitorTap, Outbound, MONITOR_QUEUE_CAPACITY};
 pub use peer::{PeerEvent, PeerWatch};
 pub use realtime::{
-    current_nice, leave_realtime, make_realtime, pin_current_thread, set_lockstep_nice, RtStatus,
+    current_nice, leave_realtime, make_realtime, pin_current_thread, set_lockstep_nice,
+    NiceRefused, RtStatus,
 };
 pub use ros2_side::{
     monitor_start_delay_ns, record_side_counts, ros2_node_config, InboundStats, Inbox, OutletStats,
-    Ros2Side, SideStats, SIDE_IDLE_SLEEP,
+    Ros2Side, Ros2SideError, SideStats, SIDE_IDLE_SLEEP,
 };
 pub use signals::{
     die_with_parent, install_stop_handler, signal_name, stop_cause, stop_reason, stop_requested,
@@ -72,7 +73,7 @@ pub struct ProcArgs {
 /// loop, and the launcher's death sends SIGTERM ([`die_with_parent`], with the pid `zulu fly`
 /// gives in [`LAUNCHER_PID_ENV`]). Returns an error if the launcher is already gone: the
 /// process must not fly unsupervised.
-pub fn start_process() -> Result<(), String> {
+pub fn start_process() -> Result<(), StartError> {
     install_stop_handler();
     let launcher = std::env::var(LAUNCHER_PID_ENV)
         .ok()
@@ -80,11 +81,17 @@ pub fn start_process() -> Result<(), String> {
     if die_with_parent(launcher) {
         Ok(())
     } else {
-        Err(format!(
-            "the launcher (pid {}) is gone already: not flying unsupervised",
-            launcher.map_or_else(|| "?".into(), |p| p.to_string())
-        ))
+        Err(StartError::LauncherGone { pid: launcher })
     }
+}
+
+/// Why a process refused to start ([`start_process`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum StartError {
+    /// The launcher that started it (`pid`, from [`LAUNCHER_PID_ENV`]; `None` when that
+    /// variable is unset or not a pid) has exited already.
+    #[error("the launcher (pid {}) is gone already: not flying unsupervised", pid.map_or_else(|| "?".into(), |p| p.to_string()))]
+    LauncherGone { pid: Option<i32> },
 }
 
 impl ProcArgs {

@@ -85,7 +85,7 @@ pub fn leave_realtime() {
 /// then keep their relative weights and only other processes weigh less). 0 leaves it as it
 /// is. Returns why it was refused (negative values need CAP_SYS_NICE): a warning, not an
 /// error.
-pub fn set_lockstep_nice(nice: i32) -> Result<(), String> {
+pub fn set_lockstep_nice(nice: i32) -> Result<(), NiceRefused> {
     if nice == 0 {
         return Ok(());
     }
@@ -94,12 +94,24 @@ pub fn set_lockstep_nice(nice: i32) -> Result<(), String> {
     if rc == 0 {
         Ok(())
     } else {
-        Err(format!(
-            "nice {nice} not permitted ({}); running at nice {}, a loaded machine will slow the lockstep flight",
-            std::io::Error::last_os_error(),
-            current_nice()
-        ))
+        Err(NiceRefused {
+            nice,
+            source: std::io::Error::last_os_error(),
+            running_nice: current_nice(),
+        })
     }
+}
+
+/// `setpriority(2)` refused the lockstep nice value ([`set_lockstep_nice`]): a warning.
+#[derive(Debug, thiserror::Error)]
+#[error("nice {nice} not permitted ({source}); running at nice {running_nice}, a loaded machine will slow the lockstep flight")]
+pub struct NiceRefused {
+    /// The nice value asked for.
+    pub nice: i32,
+    #[source]
+    pub source: std::io::Error,
+    /// The nice value the thread keeps.
+    pub running_nice: i32,
 }
 
 /// The calling thread's nice value.

@@ -429,6 +429,27 @@ pub struct Ros2Side {
     thread: Option<JoinHandle<SideStats>>,
 }
 
+/// Why a process's ROS 2 side could not be set up or started.
+#[derive(Debug, thiserror::Error)]
+pub enum Ros2SideError {
+    /// Its own node (monitoring or ground commands without a ROS 2 bus) did not open.
+    #[error("{0}")]
+    Node(#[source] BusError),
+    /// A monitoring publisher of process `who` could not be created.
+    #[error("{who}: ROS 2 side: {source}")]
+    Outlets {
+        who: &'static str,
+        #[source]
+        source: BusError,
+    },
+    /// An inbound subscription could not be created.
+    #[error("{0}")]
+    Subscribe(#[source] BusError),
+    /// No thread for the side.
+    #[error("ROS 2 side thread: {0}")]
+    Thread(#[source] std::io::Error),
+}
+
 impl Ros2Side {
     /// The ROS 2 side of `role`'s process: on the bus node `bus_node` when the bus is ROS 2
     /// (a handle to the same node: one node per process), else, when `[ros2] monitor` is on
@@ -440,7 +461,7 @@ impl Ros2Side {
         cfg: &ProcessTables,
         role: Role,
         bus_node: Option<&Ros2Node>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Ros2SideError> {
         let who = role.node_name();
         let monitoring = bus_node.is_some() || cfg.ros2.monitor;
         let ground = role == Role::Fsw && cfg.ros2.ground_commands;
@@ -455,12 +476,12 @@ impl Ros2Side {
         let mut node = match bus_node {
             Some(n) => n.clone(),
             None if monitoring || ground => {
-                Ros2Node::open(ros2_node_config(cfg, role)).map_err(|e| e.to_string())?
+                Ros2Node::open(ros2_node_config(cfg, role)).map_err(Ros2SideError::Node)?
             }
             None => return Ok(inert),
         };
         let outlets = Outlets::open(&mut node, role, bus_node.is_some())
-            .map_err(|e| format!("{who}: ROS 2 side: {e}"))?;
+            .map_err(|source| Ros2SideError::Outlets { who, source })?;
         // In real time the launcher puts frame 0 this much later (`monitor_start_delay_ns`),
         // so the wait costs no frames.
         let wait = (cfg.ros2.monitor_wait_s > 0.0)
@@ -500,14 +521,14 @@ impl Ros2Side {
         &mut self,
         topic: &'static str,
         capacity: usize,
-    ) -> Result<Option<Inbox<M>>, String> {
+    ) -> Result<Option<Inbox<M>>, Ros2SideError> {
         let Some(parts) = self.parts.as_mut() else {
             return Ok(None);
         };
         let subscriber = parts
             .node
             .ros_subscriber::<M>(topic)
-            .map_err(|e| e.to_string())?;
+            .map_err(Ros2SideError::Subscribe)?;
         let (tx, rx) = rtrb::RingBuffer::new(capacity.max(1));
         let shared = Arc::new(SharedRejects::default());
         parts.inbound.push(Box::new(Pump {
@@ -535,7 +556,7 @@ impl Ros2Side {
     /// recorder started before the run sees it from frame 0, a ground station is heard from
     /// frame 0 (lockstep flights take seconds; in real time the launcher puts frame 0 that
     /// much later). A timeout is a warning: it flies anyway.
-    pub fn start(&mut self) -> Result<(), String> {
+    pub fn start(&mut self) -> Result<(), Ros2SideError> {
         let Some(parts) = self.parts.take() else {
             return Ok(());
         };
@@ -560,7 +581,7 @@ impl Ros2Side {
         let thread = std::thread::Builder::new()
             .name(format!("zulu-ros2-side-{}", self.role.node_name()))
             .spawn(move || run_side(parts))
-            .map_err(|e| format!("ROS 2 side thread: {e}"))?;
+            .map_err(Ros2SideError::Thread)?;
         self.thread = Some(thread);
         Ok(())
     }

@@ -58,12 +58,12 @@ pub enum FswAppError {
     GroundOpen(#[source] io::Error),
     #[error("fsw: ground-command record: {0}")]
     GroundRecord(#[source] RecordError),
-    /// The ROS 2 side (zulu_runtime::Ros2Side) reports its failures as text.
+    /// The ROS 2 side (zulu_runtime::Ros2Side) could not be set up or started.
     #[error("{0}")]
-    Ros2Side(String),
-    /// The run's iceoryx2 prefix (zulu_bus::iox2::RunPrefix) reports its failures as text.
+    Ros2Side(#[source] zulu_runtime::Ros2SideError),
+    /// The run's iceoryx2 prefix (zulu_bus::iox2::RunPrefix) was refused.
     #[error("{0}")]
-    RunPrefix(String),
+    RunPrefix(#[source] zulu_bus::iox2::PrefixError),
     /// A test key asks for a fault this build cannot inject: refused, never ignored.
     #[error(
         "fsw: timing.inject_stall_* is set but this fsw was built without the `fault-injection` feature (the flight build)"

@@ -54,10 +54,10 @@ pub enum PlantAppError {
         #[source]
         source: PlantError,
     },
-    /// The ROS 2 side (zulu_runtime::Ros2Side) reports its failures as text.
+    /// The ROS 2 side (zulu_runtime::Ros2Side) could not be set up or started.
     #[error("{0}")]
-    Ros2Side(String),
-    /// The run's iceoryx2 prefix (zulu_bus::iox2::RunPrefix) reports its failures as text.
+    Ros2Side(#[source] zulu_runtime::Ros2SideError),
+    /// The run's iceoryx2 prefix (zulu_bus::iox2::RunPrefix) was refused.
     #[error("{0}")]
-    RunPrefix(String),
+    RunPrefix(#[source] zulu_bus::iox2::PrefixError),
 }

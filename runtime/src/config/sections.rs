@@ -146,7 +146,7 @@ impl RunConfig {
         )?;
         if !self.prefix.is_empty() {
             zulu_bus::iox2::RunPrefix::new(&self.prefix)
-                .map_err(|allowed| CheckError::new("run.prefix", &self.prefix, &allowed))?;
+                .map_err(|e| CheckError::new("run.prefix", &self.prefix, &e.to_string()))?;
         }
         Ok(())
     }

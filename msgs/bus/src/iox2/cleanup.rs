@@ -23,18 +23,41 @@ pub const LOCK_DIR: &str = "/dev/shm/zulu_iceoryx2/.run_locks/";
 /// Longest prefix accepted (iceoryx2 file names are limited; leave room for its suffixes).
 const MAX_PREFIX_LEN: usize = 48;
 
+/// Why a run prefix, or the iceoryx2 configuration made from it, was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PrefixError {
+    /// Not 1 to [`MAX_PREFIX_LEN`] characters of `[A-Za-z0-9_-]`.
+    #[error(
+        "iceoryx2 prefix '{prefix}' must be 1 to {MAX_PREFIX_LEN} characters of [A-Za-z0-9_-]"
+    )]
+    Invalid { prefix: String },
+    /// iceoryx2 refused [`ROOT_DIR`] as its root path.
+    #[error("iceoryx2 root directory {ROOT_DIR}: {source:?}")]
+    RootDir {
+        #[source]
+        source: SemanticStringError,
+    },
+    /// iceoryx2 refused the prefix as a file name.
+    #[error("iceoryx2 prefix '{prefix}': {source:?}")]
+    FileName {
+        prefix: String,
+        #[source]
+        source: SemanticStringError,
+    },
+}
+
 /// The file-name prefix of one run: every iceoryx2 file the run creates starts with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RunPrefix(String);
 
 impl RunPrefix {
     /// A prefix from the run's name: ASCII letters, digits, `_` and `-`, 1 to 48 characters.
-    pub fn new(prefix: &str) -> Result<Self, String> {
+    pub fn new(prefix: &str) -> Result<Self, PrefixError> {
         let ok_char = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
         if prefix.is_empty() || prefix.len() > MAX_PREFIX_LEN || !prefix.chars().all(ok_char) {
-            return Err(format!(
-                "iceoryx2 prefix '{prefix}' must be 1 to {MAX_PREFIX_LEN} characters of [A-Za-z0-9_-]"
-            ));
+            return Err(PrefixError::Invalid {
+                prefix: prefix.to_string(),
+            });
         }
         Ok(Self(prefix.to_string()))
     }
@@ -58,13 +81,16 @@ impl RunPrefix {
 
     /// The iceoryx2 configuration of this run: the default one with the run's prefix and
     /// [`ROOT_DIR`] as the root directory.
-    pub fn iceoryx2_config(&self) -> Result<Config, String> {
+    pub fn iceoryx2_config(&self) -> Result<Config, PrefixError> {
         let mut config = Config::default();
         let root = iceoryx2_bb_system_types::path::Path::new(ROOT_DIR.as_bytes())
-            .map_err(|e| format!("iceoryx2 root directory {ROOT_DIR}: {e:?}"))?;
+            .map_err(|source| PrefixError::RootDir { source })?;
         config.global.set_root_path(&root);
-        config.global.prefix = FileName::new(self.0.as_bytes())
-            .map_err(|e| format!("iceoryx2 prefix '{}': {e:?}", self.0))?;
+        config.global.prefix =
+            FileName::new(self.0.as_bytes()).map_err(|source| PrefixError::FileName {
+                prefix: self.0.clone(),
+                source,
+            })?;
         Ok(config)
     }
 

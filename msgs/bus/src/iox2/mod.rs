@@ -26,7 +26,7 @@ mod cleanup;
 mod endpoint;
 mod service_open;
 
-pub use cleanup::{RunPrefix, ROOT_DIR};
+pub use cleanup::{PrefixError, RunPrefix, ROOT_DIR};
 use endpoint::PubSubFactory;
 pub use endpoint::{Iox2Publisher, Iox2Subscriber};
 
@@ -62,7 +62,9 @@ impl Iox2Node {
             reason,
         };
         set_log_level(LogLevel::Error);
-        let config = prefix.iceoryx2_config().map_err(open_err)?;
+        let config = prefix
+            .iceoryx2_config()
+            .map_err(|e| open_err(e.to_string()))?;
         let node_name = NodeName::new(name).map_err(|e| open_err(format!("node name: {e:?}")))?;
         let node = NodeBuilder::new()
             .name(&node_name)

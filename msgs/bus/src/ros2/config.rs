@@ -79,30 +79,43 @@ impl Ros2Config {
     /// ```
     pub fn resolve_domain_id(&self) -> Result<u16, BusError> {
         let env = std::env::var(ROS_DOMAIN_ID_ENV).ok();
-        domain_id_from(self.domain_id, env.as_deref()).map_err(|reason| BusError::Open {
+        domain_id_from(self.domain_id, env.as_deref()).map_err(|e| BusError::Open {
             transport: "ros2",
             node: self.node_name.clone(),
-            reason,
+            reason: e.to_string(),
         })
     }
 }
 
+/// Why no DDS domain could be chosen.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DomainIdError {
+    /// The configured `domain_id` is above [`MAX_DOMAIN_ID`].
+    #[error("domain id {0} out of range 0..={MAX_DOMAIN_ID}")]
+    OutOfRange(u16),
+    /// [`ROS_DOMAIN_ID_ENV`] holds something else than an integer 0..=[`MAX_DOMAIN_ID`]
+    /// (the text as found, trimmed).
+    #[error("{ROS_DOMAIN_ID_ENV}='{0}' is not a domain id (an integer 0..={MAX_DOMAIN_ID})")]
+    BadEnvironment(String),
+}
+
 /// The domain from a configured value or the environment's text (pure, for tests).
-pub(crate) fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, String> {
+pub(crate) fn domain_id_from(
+    configured: Option<u16>,
+    env: Option<&str>,
+) -> Result<u16, DomainIdError> {
     if let Some(id) = configured {
         return if id <= MAX_DOMAIN_ID {
             Ok(id)
         } else {
-            Err(format!("domain id {id} out of range 0..={MAX_DOMAIN_ID}"))
+            Err(DomainIdError::OutOfRange(id))
         };
     }
     match env.map(str::trim) {
         None | Some("") => Ok(0),
         Some(text) => match text.parse::<u16>() {
             Ok(id) if id <= MAX_DOMAIN_ID => Ok(id),
-            _ => Err(format!(
-                "{ROS_DOMAIN_ID_ENV}='{text}' is not a domain id (an integer 0..={MAX_DOMAIN_ID})"
-            )),
+            _ => Err(DomainIdError::BadEnvironment(text.to_string())),
         },
     }
 }
@@ -126,13 +139,20 @@ mod tests {
 
     #[test]
     fn bad_ids_are_refused_with_their_source() {
-        let e = domain_id_from(None, Some("abc")).unwrap_err();
+        let e = domain_id_from(None, Some("abc")).unwrap_err().to_string();
         assert!(
             e.contains("ROS_DOMAIN_ID='abc'") && e.contains("0..=232"),
             "{e}"
         );
         assert!(domain_id_from(None, Some("233")).is_err());
         assert!(domain_id_from(None, Some("-1")).is_err());
-        assert!(domain_id_from(Some(233), None).unwrap_err().contains("233"));
+        assert_eq!(
+            domain_id_from(Some(233), None),
+            Err(DomainIdError::OutOfRange(233))
+        );
+        assert!(domain_id_from(Some(233), None)
+            .unwrap_err()
+            .to_string()
+            .contains("233"));
     }
 }

@@ -53,7 +53,7 @@ impl Ros2Node {
         let name = NodeName::new(NAMESPACE, &config.node_name)
             .map_err(|e| open_err(format!("bad node name: {e}")))?;
         let options = security_options(&config, ContextOptions::new().domain_id(domain_id))
-            .map_err(open_err)?;
+            .map_err(|e| open_err(e.to_string()))?;
         let context = Context::with_options(options)
             .map_err(|e| open_err(format!("DDS participant in domain {domain_id}: {e}")))?;
         // A rosout writer like every ROS node, but no parameter services: the bus node only
@@ -135,8 +135,8 @@ impl Ros2Node {
     ) -> Result<ros2_client::dds::rustdds::Topic, BusError> {
         let err = endpoint_error(kind, topic);
         node.create_topic(
-            &topic_name(topic).map_err(err)?,
-            message_type_name(ros_type).map_err(err)?,
+            &topic_name(topic).map_err(|e| err(e.to_string()))?,
+            message_type_name(ros_type).map_err(|e| err(e.to_string()))?,
             &self.qos,
         )
         .map_err(|e| err(e.to_string()))
@@ -185,6 +185,32 @@ impl Ros2Node {
     }
 }
 
+/// Why a node's DDS Security could not be set up, or a name given to ros2-client is none.
+#[derive(Debug, thiserror::Error)]
+pub enum Ros2SetupError {
+    /// The enclave lacks one of the files DDS Security reads.
+    #[cfg(feature = "dds-security")]
+    #[error("DDS Security: no {file} in the enclave {} (make it with msgs/bus/security/make_keystore.sh)", enclave.display())]
+    EnclaveFile {
+        file: &'static str,
+        enclave: std::path::PathBuf,
+    },
+    /// A keystore is configured but the build cannot honour it.
+    #[cfg(not(feature = "dds-security"))]
+    #[error("DDS Security keystore {} given, but this build has no DDS Security (cargo feature dds-security of zulu_bus)", keystore.display())]
+    NoSecurity { keystore: std::path::PathBuf },
+    /// A topic name ROS does not accept.
+    #[error("bad ROS topic name '{path}': {source}")]
+    TopicName {
+        path: String,
+        #[source]
+        source: ros2_client::names::NameError,
+    },
+    /// Not `package/msg/Type`.
+    #[error("'{0}' is not a ROS message type name (package/msg/Type)")]
+    MessageType(String),
+}
+
 /// `options` with DDS Security from the config's keystore, if it has one: the node's enclave
 /// must hold every file of it (RustDDS reads them when the participant is made, and refuses
 /// an identity or permissions it cannot verify).
@@ -192,7 +218,7 @@ impl Ros2Node {
 fn security_options(
     config: &Ros2Config,
     options: ContextOptions,
-) -> Result<ContextOptions, String> {
+) -> Result<ContextOptions, Ros2SetupError> {
     let Some(keystore) = &config.keystore else {
         return Ok(options);
     };
@@ -206,10 +232,7 @@ fn security_options(
         "permissions.p7s",
     ] {
         if !enclave.join(file).is_file() {
-            return Err(format!(
-                "DDS Security: no {file} in the enclave {} (make it with msgs/bus/security/make_keystore.sh)",
-                enclave.display()
-            ));
+            return Err(Ros2SetupError::EnclaveFile { file, enclave });
         }
     }
     // The keystore's identity keys are not password-protected (RustDDS 0.15 cannot read an
@@ -222,13 +245,12 @@ fn security_options(
 fn security_options(
     config: &Ros2Config,
     options: ContextOptions,
-) -> Result<ContextOptions, String> {
+) -> Result<ContextOptions, Ros2SetupError> {
     match &config.keystore {
         None => Ok(options),
-        Some(k) => Err(format!(
-            "DDS Security keystore {} given, but this build has no DDS Security (cargo feature dds-security of zulu_bus)",
-            k.display()
-        )),
+        Some(k) => Err(Ros2SetupError::NoSecurity {
+            keystore: k.clone(),
+        }),
     }
 }
 
@@ -291,19 +313,17 @@ fn endpoint_error(kind: &'static str, topic: &'static str) -> impl Fn(String) ->
     }
 }
 
-fn topic_name(topic: &str) -> Result<Name, String> {
+fn topic_name(topic: &str) -> Result<Name, Ros2SetupError> {
     let path = topic_path(topic);
-    Name::parse(&path).map_err(|e| format!("bad ROS topic name '{path}': {e}"))
+    Name::parse(&path).map_err(|source| Ros2SetupError::TopicName { path, source })
 }
 
 /// `zulu_msgs/msg/SensorFrame` as ros2-client's (package, type) pair.
-fn message_type_name(ros_type: &str) -> Result<MessageTypeName, String> {
+fn message_type_name(ros_type: &str) -> Result<MessageTypeName, Ros2SetupError> {
     match ros_type.split_once("/msg/") {
         Some((package, name)) if !package.is_empty() && !name.is_empty() && !name.contains('/') => {
             Ok(MessageTypeName::new(package, name))
         }
-        _ => Err(format!(
-            "'{ros_type}' is not a ROS message type name (package/msg/Type)"
-        )),
+        _ => Err(Ros2SetupError::MessageType(ros_type.to_string())),
     }
 }
