@@ -8,9 +8,15 @@ use std::process::{Child, ChildStderr, Command, ExitStatus, Stdio};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::config::{FswSection, LaunchConfig, Mode, Section};
+use crate::config::{ConfigError, FswSection, LaunchConfig, Mode, Section};
+use crate::error::{BinaryError, OutputError, PlotError};
 use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
+use crate::flight::merge::{MergeError, PairingProblem};
 use crate::flight::timing::{timing_samples, TimingReport};
+use crate::record_csv::ConversionFailed;
+use crate::table::TableError;
+use zulu_bus::iox2::PrefixError;
+use zulu_runtime::stats::StatsError;
 use zulu_runtime::stats::{read_stats, FswStats, PlantStats, FSW_STATS_FILE, PLANT_STATS_FILE};
 use zulu_runtime::{install_stop_handler, monotonic_ns, stop_requested};
 
@@ -24,15 +30,6 @@ use zulu_bus::run_lock::{LockError, RunLock};
 /// The lock file `zulu fly` holds in its output directory for the whole run (with its
 /// children): a second run into the same directory is refused at once.
 pub const OUT_LOCK_FILE: &str = ".zulu_run.lock";
-
-/// A lock another run holds is a refusal (exit 2, as a refused config); any other failure
-/// to take it fails the run.
-fn lock_refusal(e: LockError) -> FlyError {
-    match e {
-        LockError::Busy { .. } => FlyError::Config(e.to_string()),
-        LockError::Io { .. } => FlyError::Flight(e.to_string()),
-    }
-}
 
 /// Copies a child's stderr to the launcher's, line by line (each in one write: the two
 /// children's lines never interleave), and keeps the child's error lines (`<name>: error:
@@ -91,22 +88,170 @@ fn describe_with(name: &str, s: ExitStatus, errors: &[String]) -> String {
     }
 }
 
-/// How `zulu fly` ended, for the exit code.
-#[derive(Debug)]
+/// How `zulu fly` ended, when not with a flight to its end. [`FlyError::exit_code`]: 2 for a
+/// refusal (the config, a lock another run holds, a bad `run.prefix`), 1 for the rest.
+#[derive(Debug, thiserror::Error)]
 pub enum FlyError {
     /// The config was refused (exit 2).
-    Config(String),
-    /// The run could not start or the flight failed (exit 1).
-    Flight(String),
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// `run.prefix` is no iceoryx2 prefix (exit 2).
+    #[error(transparent)]
+    Prefix(#[from] PrefixError),
+    /// A lock of the output directory or the run prefix: held by another run (exit 2), or
+    /// not to be taken (exit 1).
+    #[error(transparent)]
+    Lock(#[from] LockError),
+    #[error("cannot create {}: {source}", path.display())]
+    CreateOut {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A process's resolved config did not serialize.
+    #[error("{name}: {source}")]
+    ProcessConfig {
+        name: &'static str,
+        #[source]
+        source: toml::ser::Error,
+    },
+    #[error(transparent)]
+    Binary(#[from] BinaryError),
+    #[error("cannot start {}: {source}", bin.display())]
+    Spawn {
+        bin: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot write pids.json: {0}")]
+    Pids(#[source] std::io::Error),
+    /// Waiting on child `child` failed.
+    #[error("{child}: {source}")]
+    Wait {
+        child: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot write summary.json: {0}")]
+    Summary(#[source] std::io::Error),
+    /// The flight ran and failed: every cause found.
+    #[error(transparent)]
+    Failed(Box<FlightFailure>),
 }
 
-impl std::fmt::Display for FlyError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FlyError::Config(m) | FlyError::Flight(m) => f.write_str(m),
+impl FlyError {
+    /// Whether `zulu` refused the run before it started (exit 2), rather than a run that
+    /// could not start or failed (exit 1).
+    pub fn is_refusal(&self) -> bool {
+        matches!(
+            self,
+            FlyError::Config(_) | FlyError::Prefix(_) | FlyError::Lock(LockError::Busy { .. })
+        )
+    }
+
+    /// `zulu`'s exit code for this ending.
+    pub fn exit_code(&self) -> u8 {
+        if self.is_refusal() {
+            2
+        } else {
+            1
         }
     }
 }
+
+/// One cause of a failed flight, as `summary.json`'s `error` and stderr give it.
+#[derive(Debug, thiserror::Error)]
+pub enum Problem {
+    /// A process exited unsuccessfully or was killed; `said`: its first error line.
+    #[error("{}", describe_with(name, *status, said.as_slice()))]
+    Process {
+        name: &'static str,
+        status: ExitStatus,
+        said: Vec<String>,
+    },
+    #[error("interrupted by {}", zulu_runtime::signal_name(*signal))]
+    Interrupted { signal: libc::c_int },
+    #[error("{process}: {source}")]
+    Stats {
+        process: &'static str,
+        #[source]
+        source: StatsError,
+    },
+    #[error(transparent)]
+    Conversion(#[from] ConversionFailed),
+    #[error("no flight record: {0}")]
+    NoFlightRecord(#[source] MergeError),
+    #[error(transparent)]
+    Pairing(#[from] PairingProblem),
+    #[error("the vehicle ended below ground (alt {alt_ft:.0} ft at t = {t_s:.2} s)")]
+    BelowGround { alt_ft: f64, t_s: f64 },
+    #[error("the FSW was in safe mode ({entries} peer-loss entries, {cycles} cycles in safe mode not commanded by the ground)")]
+    SafeMode { entries: u64, cycles: u64 },
+    #[error("timing histograms: {0}")]
+    TimingHistograms(#[source] PlotError),
+    /// A `[timing]` budget the run broke, with the figures (`TimingReport::broken_budgets`).
+    #[error("timing budget broken: {0}")]
+    TimingBudget(String),
+    #[error("no timing record: {0}")]
+    NoTimingRecord(#[source] TableError),
+    #[error("run outputs: {0}")]
+    Outputs(#[source] OutputError),
+}
+
+/// Where a failed flight got to (from its records and the processes' stats).
+#[derive(Debug, Clone)]
+pub struct Reached {
+    /// The time the flight reached (s).
+    pub t_s: f64,
+    /// When the records end earlier than `t_s` (by over half a frame): their last time (s).
+    pub records_end_t_s: Option<f64>,
+    pub alt_ft: f64,
+    pub phase: String,
+}
+
+/// A flight that failed: every [`Problem`], how it ended, where the outputs are.
+#[derive(Debug)]
+pub struct FlightFailure {
+    pub problems: Vec<Problem>,
+    /// [`end_reason`].
+    pub ending: String,
+    /// `None`: there is no flight record to say where the flight got to.
+    pub reached: Option<Reached>,
+    /// [`losses_text`] of the summary, when any counter is not zero.
+    pub losses: Option<String>,
+    pub out: PathBuf,
+}
+
+impl std::fmt::Display for FlightFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (ending, problems) = (&self.ending, crate::error::join(&self.problems));
+        match &self.reached {
+            None => write!(f, "zulu: flight failed ({ending}): {problems}")?,
+            Some(r) => {
+                let records_end = r
+                    .records_end_t_s
+                    .map_or(String::new(), |t| format!("records end at t = {t:.2} s, "));
+                write!(
+                    f,
+                    "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
+                    r.t_s, r.alt_ft, r.phase
+                )?;
+                if let Some(l) = &self.losses {
+                    write!(f, " [{l}]")?;
+                }
+            }
+        }
+        write!(f, ". Outputs in {}", self.out.display())
+    }
+}
+
+impl std::error::Error for FlightFailure {}
 
 /// What a successful `zulu fly` produced.
 #[derive(Debug, Clone)]
@@ -118,18 +263,17 @@ pub struct FlyReport {
 }
 
 /// Where the `plant` and `fsw` executables are: next to the running `zulu`.
-pub fn sibling_binary(name: &str) -> Result<PathBuf, String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot locate zulu itself: {e}"))?;
-    let dir = exe.parent().ok_or("zulu has no parent directory")?;
+pub fn sibling_binary(name: &str) -> Result<PathBuf, BinaryError> {
+    let exe = std::env::current_exe().map_err(BinaryError::CurrentExe)?;
+    let dir = exe.parent().ok_or(BinaryError::NoParent)?;
     let path = dir.join(name);
     if path.is_file() {
         Ok(path)
     } else {
-        Err(format!(
-            "`{name}` is not built: expected {} next to zulu. Build everything first: \
-             cargo build --release --workspace",
-            path.display()
-        ))
+        Err(BinaryError::NotBuilt {
+            name: name.to_string(),
+            path,
+        })
     }
 }
 
@@ -333,8 +477,7 @@ pub fn fly<F: FswSection, P: Section>(
     out: Option<&Path>,
     sets: &[String],
 ) -> Result<FlyReport, FlyError> {
-    let cfg =
-        LaunchConfig::<F, P>::load(config, sets).map_err(|e| FlyError::Config(e.to_string()))?;
+    let cfg = LaunchConfig::<F, P>::load(config, sets)?;
     let stem = config
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -342,14 +485,15 @@ pub fn fly<F: FswSection, P: Section>(
     let out = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("runs").join(stem));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| FlyError::Flight(format!("cannot create {}: {e}", out.display())))?;
+    std::fs::create_dir_all(&out).map_err(|source| FlyError::CreateOut {
+        path: out.clone(),
+        source,
+    })?;
     // Before anything in `out` is touched: a run flying into it now keeps its files.
     let _out_lock = RunLock::acquire(
         &out.join(OUT_LOCK_FILE),
         &format!("output directory {}", out.display()),
-    )
-    .map_err(lock_refusal)?;
+    )?;
     for stale in [
         "flight.csv",
         "summary.json",
@@ -366,26 +510,27 @@ pub fn fly<F: FswSection, P: Section>(
     // by a run with ground commands would otherwise outlive a run without them).
     crate::record_csv::remove_run_records(&out);
     let resolved = out.join("config.toml");
-    std::fs::write(&resolved, cfg.to_toml())
-        .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", resolved.display())))?;
+    std::fs::write(&resolved, cfg.to_toml()).map_err(|source| FlyError::Write {
+        path: resolved.clone(),
+        source,
+    })?;
     // Each process gets its own resolved file: the process tables and its library's table.
-    let write_process_config = |name: &str, text: Result<String, toml::ser::Error>| {
+    let write_process_config = |name: &'static str, text: Result<String, toml::ser::Error>| {
         let path = out.join(name);
-        let text = text.map_err(|e| FlyError::Flight(format!("{name}: {e}")))?;
-        std::fs::write(&path, text)
-            .map_err(|e| FlyError::Flight(format!("cannot write {}: {e}", path.display())))?;
+        let text = text.map_err(|source| FlyError::ProcessConfig { name, source })?;
+        std::fs::write(&path, text).map_err(|source| FlyError::Write {
+            path: path.clone(),
+            source,
+        })?;
         Ok::<PathBuf, FlyError>(path)
     };
     let fsw_config = write_process_config(FSW_CONFIG_FILE, cfg.fsw_process().to_toml())?;
     let plant_config = write_process_config(PLANT_CONFIG_FILE, cfg.plant_process().to_toml())?;
-    let (plant_bin, fsw_bin) = (
-        sibling_binary("plant").map_err(FlyError::Flight)?,
-        sibling_binary("fsw").map_err(FlyError::Flight)?,
-    );
+    let (plant_bin, fsw_bin) = (sibling_binary("plant")?, sibling_binary("fsw")?);
     let prefix = if cfg.run.prefix.is_empty() {
         RunPrefix::unique()
     } else {
-        RunPrefix::new(&cfg.run.prefix).map_err(FlyError::Config)?
+        RunPrefix::new(&cfg.run.prefix)?
     };
     // The shared memory of runs that died without removing it (a SIGKILLed launcher), then
     // this run's own prefix lock: a fixed `run.prefix` another live run uses is refused.
@@ -397,7 +542,7 @@ pub fn fly<F: FswSection, P: Section>(
             cleaned.join(", ")
         );
     }
-    let prefix_lock = prefix.lock().map_err(lock_refusal)?;
+    let prefix_lock = prefix.lock()?;
     // The children hold both locks too (inherited descriptors), so a lock outlives a
     // SIGKILLed launcher until its children are gone as well.
     let inherited = [_out_lock.raw_fd(), prefix_lock.raw_fd()];
@@ -439,7 +584,10 @@ pub fn fly<F: FswSection, P: Section>(
             )
             .stderr(Stdio::piped())
             .spawn()
-            .map_err(|e| FlyError::Flight(format!("cannot start {}: {e}", bin.display())))
+            .map_err(|source| FlyError::Spawn {
+                bin: bin.to_path_buf(),
+                source,
+            })
     };
     let t0 = Instant::now();
     let mut fsw = spawn(&fsw_bin, &fsw_config)?;
@@ -463,7 +611,7 @@ pub fn fly<F: FswSection, P: Section>(
         out.join("pids.json"),
         format!("{{\"plant\": {}, \"fsw\": {}}}\n", plant.id(), fsw.id()),
     )
-    .map_err(|e| FlyError::Flight(format!("cannot write pids.json: {e}")))?;
+    .map_err(FlyError::Pids)?;
 
     // Supervise: a failed process gives its peer time to detect and report the loss, then
     // the peer is stopped too; Ctrl-C stops both.
@@ -488,14 +636,16 @@ pub fn fly<F: FswSection, P: Section>(
             Duration::from_millis(50),
         );
         if plant_st.is_none() {
-            plant_st = plant
-                .try_wait()
-                .map_err(|e| FlyError::Flight(format!("plant: {e}")))?;
+            plant_st = plant.try_wait().map_err(|source| FlyError::Wait {
+                child: "plant",
+                source,
+            })?;
         }
         if fsw_st.is_none() {
-            fsw_st = fsw
-                .try_wait()
-                .map_err(|e| FlyError::Flight(format!("fsw: {e}")))?;
+            fsw_st = fsw.try_wait().map_err(|source| FlyError::Wait {
+                child: "fsw",
+                source,
+            })?;
         }
         if stop_requested() && !terminated {
             interrupted = true;
@@ -540,23 +690,41 @@ pub fn fly<F: FswSection, P: Section>(
     let (plant_errors, fsw_errors) = (child_errors(plant_stderr), child_errors(fsw_stderr));
     let mut problems = Vec::new();
     if !plant_st.success() {
-        problems.push(describe_with("plant", plant_st, &plant_errors));
+        problems.push(Problem::Process {
+            name: "plant",
+            status: plant_st,
+            said: plant_errors,
+        });
     }
     if !fsw_st.success() {
-        problems.push(describe_with("fsw", fsw_st, &fsw_errors));
+        problems.push(Problem::Process {
+            name: "fsw",
+            status: fsw_st,
+            said: fsw_errors,
+        });
     }
     // The signal that stopped zulu, named (SIGINT is Ctrl-C; SIGTERM, SIGHUP are not).
     let interrupted_by = interrupted.then(|| zulu_runtime::stop_signal().unwrap_or(libc::SIGINT));
     if let Some(sig) = interrupted_by {
-        problems.push(format!("interrupted by {}", zulu_runtime::signal_name(sig)));
+        problems.push(Problem::Interrupted { signal: sig });
     }
 
     // Typed: a missing or malformed stats file fails the run, named (never a silent zero).
     let plant_stats = read_stats::<PlantStats>(&out, PLANT_STATS_FILE)
-        .map_err(|e| problems.push(format!("plant: {e}")))
+        .map_err(|source| {
+            problems.push(Problem::Stats {
+                process: "plant",
+                source,
+            })
+        })
         .ok();
     let fsw_stats = read_stats::<FswStats>(&out, FSW_STATS_FILE)
-        .map_err(|e| problems.push(format!("fsw: {e}")))
+        .map_err(|source| {
+            problems.push(Problem::Stats {
+                process: "fsw",
+                source,
+            })
+        })
         .ok();
     if let Some(note) = foreign_note(plant_stats.as_ref(), fsw_stats.as_ref()) {
         eprintln!("{note}");
@@ -594,7 +762,7 @@ pub fn fly<F: FswSection, P: Section>(
             Some(crate::record_csv::RunTables::from(done))
         }
         Err(e) => {
-            problems.push(e);
+            problems.push(Problem::Conversion(e));
             None
         }
     };
@@ -609,11 +777,11 @@ pub fn fly<F: FswSection, P: Section>(
     let facts = match merged {
         Ok(f) => f,
         Err(e) => {
-            problems.push(format!("no flight record: {e}"));
+            problems.push(Problem::NoFlightRecord(e));
             let summary = serde_json::json!({
                 "completed": false,
                 "end_reason": ending,
-                "error": problems.join("; "),
+                "error": crate::error::join(&problems),
                 "run": {"plant": plant_json, "fsw": fsw_json, "wall_time_s": wall_time_s},
                 "config": serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null),
                 "git_commit": git_commit(),
@@ -622,31 +790,39 @@ pub fn fly<F: FswSection, P: Section>(
                 out.join("summary.json"),
                 serde_json::to_string_pretty(&summary).unwrap_or_default(),
             );
-            return Err(FlyError::Flight(format!(
-                "zulu: flight failed ({ending}): {}. Outputs in {}",
-                problems.join("; "),
-                out.display()
-            )));
+            return Err(FlyError::Failed(Box::new(FlightFailure {
+                problems,
+                ending,
+                reached: None,
+                losses: None,
+                out,
+            })));
         }
     };
     // Records that do not pair up by seq fail the run, named (the merge never truncates).
-    problems.extend(facts.mismatches.problems(cfg.run.mode == Mode::Lockstep));
+    problems.extend(
+        facts
+            .mismatches
+            .problems(cfg.run.mode == Mode::Lockstep)
+            .into_iter()
+            .map(Problem::Pairing),
+    );
     // A vehicle that ended below ground has not flown: the plant stopped it there.
     if facts.final_alt_ft < 0.0 {
-        problems.push(format!(
-            "the vehicle ended below ground (alt {:.0} ft at t = {:.2} s)",
-            facts.final_alt_ft, facts.final_t_s
-        ));
+        problems.push(Problem::BelowGround {
+            alt_ft: facts.final_alt_ft,
+            t_s: facts.final_t_s,
+        });
     }
     // A safe mode the ground commanded (and held) is an order carried out, not a fault.
     // Without the FSW's stats the run has failed already (above); the cycles still count.
     let safe_entries = fsw_stats.as_ref().map_or(0, |s| s.safe_mode_entries);
     let unordered_safe_cycles = facts.safe_mode_cycles - facts.ground_safe_mode_cycles;
     if safe_entries > 0 || unordered_safe_cycles > 0 {
-        problems.push(format!(
-            "the FSW was in safe mode ({} peer-loss entries, {} cycles in safe mode not commanded by the ground)",
-            safe_entries, unordered_safe_cycles
-        ));
+        problems.push(Problem::SafeMode {
+            entries: safe_entries,
+            cycles: unordered_safe_cycles,
+        });
     }
     let mut extra = serde_json::json!({
         "transport": cfg.run.transport,
@@ -682,13 +858,13 @@ pub fn fly<F: FswSection, P: Section>(
                 if let Err(e) =
                     crate::timing_plots::write_timing_histograms(&out, &samples, &cfg.timing)
                 {
-                    problems.push(format!("timing histograms: {e}"));
+                    problems.push(Problem::TimingHistograms(e));
                 }
                 for b in rep.broken_budgets(&cfg.timing) {
-                    problems.push(format!("timing budget broken: {b}"));
+                    problems.push(Problem::TimingBudget(b));
                 }
             }
-            Err(e) => problems.push(format!("no timing record: {e}")),
+            Err(e) => problems.push(Problem::NoTimingRecord(e)),
         }
     }
     let completed = facts.insertion.is_some() && problems.is_empty();
@@ -702,14 +878,14 @@ pub fn fly<F: FswSection, P: Section>(
         out.join("summary.json"),
         serde_json::to_string_pretty(&summary).unwrap_or_default(),
     )
-    .map_err(|e| FlyError::Flight(format!("cannot write summary.json: {e}")))?;
+    .map_err(FlyError::Summary)?;
     // flight.mcap, plots/*.png, envelope.md from the records just merged (harness/src/output).
     match crate::output::finish_run_outputs(&out, mcap, fsw_table) {
         // The CSVs hold every recorded value bit for bit and flight.mcap every bus message:
         // the binary records are redundant now (kept when anything made from them failed).
         Ok(_) if converted => crate::record_csv::remove_binary_records(&out),
         Ok(_) => {}
-        Err(e) => problems.push(format!("run outputs: {e}")),
+        Err(e) => problems.push(Problem::Outputs(e)),
     }
     if !problems.is_empty() {
         // The time the flight reached: the records' last row, or later where a process says
@@ -722,20 +898,20 @@ pub fn fly<F: FswSection, P: Section>(
         .into_iter()
         .flatten()
         .fold(facts.final_t_s, f64::max);
-        let records_end = if reached_t_s > facts.final_t_s + 0.5 * cfg.frame_dt_s() {
-            format!("records end at t = {:.2} s, ", facts.final_t_s)
-        } else {
-            String::new()
-        };
-        let losses = losses_text(&summary).map_or(String::new(), |l| format!(" [{l}]"));
-        return Err(FlyError::Flight(format!(
-            "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {}{losses}. Outputs in {}",
-            reached_t_s,
-            facts.final_alt_ft,
-            facts.final_phase,
-            problems.join("; "),
-            out.display()
-        )));
+        let records_end_t_s =
+            (reached_t_s > facts.final_t_s + 0.5 * cfg.frame_dt_s()).then_some(facts.final_t_s);
+        return Err(FlyError::Failed(Box::new(FlightFailure {
+            problems,
+            ending,
+            reached: Some(Reached {
+                t_s: reached_t_s,
+                records_end_t_s,
+                alt_ft: facts.final_alt_ft,
+                phase: facts.final_phase.clone(),
+            }),
+            losses: losses_text(&summary),
+            out,
+        })));
     }
     Ok(FlyReport {
         out,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use zulu_harness::launcher::{fly, FlyError};
+use zulu_harness::launcher::fly;
 
 /// Every exit status `zulu` gives (`main` below and `FlyError`; 2 also for clap's usage errors).
 const EXIT_CODES: &str = "\
@@ -89,13 +89,13 @@ fn main() -> ExitCode {
                     );
                     ExitCode::SUCCESS
                 }
-                Err(FlyError::Config(m)) => {
-                    eprintln!("zulu: config refused: {m}");
-                    ExitCode::from(2)
+                Err(e) if e.is_refusal() => {
+                    eprintln!("zulu: config refused: {e}");
+                    ExitCode::from(e.exit_code())
                 }
-                Err(FlyError::Flight(m)) => {
-                    eprintln!("{m}");
-                    ExitCode::from(1)
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::from(e.exit_code())
                 }
             }
         }

@@ -10,6 +10,8 @@ use std::path::{Path, PathBuf};
 use zulu_msgs::{GroundCommandCode, GroundVerdictCode, Health, PlantTruth, SensorFrame};
 
 use crate::table::Table;
+
+pub use crate::error::{ConversionFailed, RecordCsvError};
 use zulu_runtime::record_file::{RecordFile, RecordRow};
 use zulu_runtime::record_types::{FswRecord, FswTiming, GroundCommandRecord, PlantTiming};
 
@@ -20,7 +22,7 @@ pub use zulu_runtime::record_types::RECORD_EXT;
 #[derive(Clone, Copy)]
 pub struct RecordKind {
     pub stem: &'static str,
-    convert: fn(&Path, &Path) -> Result<Converted, String>,
+    convert: fn(&Path, &Path) -> Result<Converted, RecordCsvError>,
 }
 
 impl RecordKind {
@@ -107,7 +109,7 @@ pub const GROUND_READABLE: ReadableColumns<GroundCommandRecord> = ReadableColumn
 };
 
 /// `fsw_ground_commands.rec` into `fsw_ground_commands.csv`, with [`GROUND_READABLE`].
-pub fn ground_commands_to_csv(bin: &Path, csv: &Path) -> Result<Converted, String> {
+pub fn ground_commands_to_csv(bin: &Path, csv: &Path) -> Result<Converted, RecordCsvError> {
     rows_to_csv::<GroundCommandRecord>(bin, csv, Some(&GROUND_READABLE), false)
 }
 
@@ -126,12 +128,15 @@ pub struct Converted {
 
 /// Decodes the record file `bin` (rows of `T`) and writes them to `csv` as CSV; errors name
 /// `bin`. A file of no rows gives an empty CSV (no header), as the recorder wrote before.
-pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
+pub fn record_to_csv<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, RecordCsvError> {
     rows_to_csv::<T>(bin, csv, None, false)
 }
 
 /// As [`record_to_csv`], keeping the rows as a [`Table`] too ([`Converted::table`]).
-pub fn record_to_csv_and_table<T: RecordRow>(bin: &Path, csv: &Path) -> Result<Converted, String> {
+pub fn record_to_csv_and_table<T: RecordRow>(
+    bin: &Path,
+    csv: &Path,
+) -> Result<Converted, RecordCsvError> {
     rows_to_csv::<T>(bin, csv, None, true)
 }
 
@@ -142,15 +147,27 @@ fn rows_to_csv<T: RecordRow>(
     csv: &Path,
     readable: Option<&ReadableColumns<T>>,
     keep_table: bool,
-) -> Result<Converted, String> {
-    let file = RecordFile::read(bin).map_err(|e| e.to_string())?;
-    let (rows, dropped_partial) = file
-        .decode_rows::<T>()
-        .map_err(|e| format!("{}: {e}", bin.display()))?;
-    let write_err = |e: std::io::Error| format!("{}: {e}", csv.display());
+) -> Result<Converted, RecordCsvError> {
+    let file = RecordFile::read(bin)?;
+    let (rows, dropped_partial) =
+        file.decode_rows::<T>()
+            .map_err(|source| RecordCsvError::Decode {
+                bin: bin.to_path_buf(),
+                source,
+            })?;
+    let write_err = |source: std::io::Error| RecordCsvError::Write {
+        csv: csv.to_path_buf(),
+        source,
+    };
+    let row_err = |source| RecordCsvError::Row {
+        bin: bin.to_path_buf(),
+        source,
+    };
     let mut out = BufWriter::with_capacity(1 << 20, std::fs::File::create(csv).map_err(write_err)?);
     let names = match rows.first() {
-        Some(first) => zulu_runtime::record_row::row_names(first).map_err(|e| e.to_string())?,
+        Some(first) => {
+            zulu_runtime::record_row::row_names(first).map_err(RecordCsvError::Columns)?
+        }
         None => Vec::new(),
     };
     if !rows.is_empty() {
@@ -165,18 +182,22 @@ fn rows_to_csv<T: RecordRow>(
     let mut seqs: Vec<Vec<u64>> = vec![Vec::new(); if keep_table { seq_cols.len() } else { 0 }];
     for r in &rows {
         line.clear();
-        zulu_runtime::record_row::write_row(r, &mut line)
-            .map_err(|e| format!("{}: {e}", bin.display()))?;
+        zulu_runtime::record_row::write_row(r, &mut line).map_err(row_err)?;
         if keep_table {
             let mut values = Vec::with_capacity(names.len());
-            zulu_runtime::record_row::row_values(r, &mut values)
-                .map_err(|e| format!("{}: {e}", bin.display()))?;
+            zulu_runtime::record_row::row_values(r, &mut values).map_err(row_err)?;
             table_rows.push(values);
+            // `write_row` writes one cell per column name: a missing one is a sequence
+            // number that did not parse (the empty cell), named.
+            let cells: Vec<&str> = line.split(',').collect();
             for (k, &c) in seq_cols.iter().enumerate() {
-                let cell = line.split(',').nth(c).unwrap_or("");
-                let v = cell
-                    .parse::<u64>()
-                    .map_err(|e| format!("{}: `{}` = {cell:?}: {e}", bin.display(), names[c]))?;
+                let cell = cells.get(c).copied().unwrap_or_default();
+                let v = cell.parse::<u64>().map_err(|source| RecordCsvError::Seq {
+                    bin: bin.to_path_buf(),
+                    column: names[c].clone(),
+                    cell: cell.to_string(),
+                    source,
+                })?;
                 seqs[k].push(v);
             }
         }
@@ -227,12 +248,12 @@ impl From<Vec<Converted>> for RunTables {
 
 /// Converts every record file present in `dir`, in parallel (one thread per file). Any
 /// failure is reported, file by file, and leaves that file's binary in place.
-pub fn convert_run_records(dir: &Path) -> Result<Vec<Converted>, String> {
+pub fn convert_run_records(dir: &Path) -> Result<Vec<Converted>, ConversionFailed> {
     let present: Vec<RecordKind> = RECORDS
         .into_iter()
         .filter(|k| k.binary(dir).is_file())
         .collect();
-    let results: Vec<Result<Converted, String>> = std::thread::scope(|s| {
+    let results: Vec<Result<Converted, RecordCsvError>> = std::thread::scope(|s| {
         let jobs: Vec<_> = present
             .iter()
             .map(|k| {
@@ -247,21 +268,24 @@ pub fn convert_run_records(dir: &Path) -> Result<Vec<Converted>, String> {
             .map(|(j, k)| match j {
                 Ok(h) => h
                     .join()
-                    .unwrap_or_else(|_| Err(format!("{}: converter panicked", k.stem))),
+                    .unwrap_or(Err(RecordCsvError::Panicked { stem: k.stem })),
                 // No thread to be had: convert on this one.
                 Err(_) => (k.convert)(&k.binary(dir), &k.csv(dir)),
             })
             .collect()
     });
-    let (ok, failed): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
+    let mut done = Vec::with_capacity(results.len());
+    let mut failed = Vec::new();
+    for r in results {
+        match r {
+            Ok(c) => done.push(c),
+            Err(e) => failed.push(e),
+        }
+    }
     if failed.is_empty() {
-        Ok(ok.into_iter().map(Result::unwrap).collect())
+        Ok(done)
     } else {
-        let why: Vec<String> = failed.into_iter().filter_map(Result::err).collect();
-        Err(format!(
-            "record conversion failed (binary records kept): {}",
-            why.join("; ")
-        ))
+        Err(ConversionFailed(failed))
     }
 }
 
@@ -550,7 +574,9 @@ mod tests {
         let d = tmp("wrong");
         let bin = d.join("plant_truth.rec");
         record::<Health>(&bin, &[Health::default()]);
-        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("plant_truth.rec")
                 && e.contains("zulu_msgs/msg/Health")
@@ -561,7 +587,9 @@ mod tests {
         let mut bytes = std::fs::read(&bin).unwrap();
         bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
         std::fs::write(&bin, &bytes).unwrap();
-        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("plant_truth.rec") && e.contains("version 7") && e.contains("version 1"),
             "{e}"
@@ -573,16 +601,25 @@ mod tests {
         let at = good.windows(8).position(|w| w == b",alt_ft,").unwrap();
         renamed[at..at + 8].copy_from_slice(b",alt_xx,");
         std::fs::write(&bin, &renamed).unwrap();
-        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("another layout") && e.contains("alt_xx"), "{e}");
         std::fs::write(&bin, b"seq,alt_ft\n1,2\n").unwrap();
-        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv")).unwrap_err();
+        let e = record_to_csv::<PlantTruth>(&bin, &d.join("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("plant_truth.rec") && e.contains("not a Zulu record"),
             "{e}"
         );
         // In a run directory: the failure names the file and keeps the binaries.
         let e = convert_run_records(&d).unwrap_err();
+        assert!(
+            matches!(e.0.as_slice(), [RecordCsvError::Record(_)]),
+            "one failure, the file's: {e:?}"
+        );
+        let e = e.to_string();
         assert!(e.contains("plant_truth.rec") && e.contains("kept"), "{e}");
         std::fs::remove_dir_all(&d).unwrap();
     }

@@ -7,6 +7,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+pub use crate::error::TableError;
+
 /// A record file read back: columns by name, one `f64` per cell; the sequence-number
 /// columns ([`is_seq_column`]) also exactly, as `u64` ([`Table::seq_col`]): an `f64` holds
 /// integers exactly only up to 2^53, and the merge matches rows by `seq`.
@@ -36,8 +38,11 @@ pub fn seq_columns(names: &[String]) -> Vec<usize> {
 }
 
 impl Table {
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn read(path: &Path) -> Result<Self, TableError> {
+        let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
         // A process killed mid-write leaves a last line without its newline: drop it.
         let complete = match text.rfind('\n') {
             Some(i) => &text[..=i],
@@ -52,28 +57,33 @@ impl Table {
         let mut seqs: Vec<Vec<u64>> = vec![Vec::new(); seq_cols.len()];
         let mut rows = Vec::new();
         for (i, line) in lines.enumerate() {
-            let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-            let row = row.map_err(|e| format!("{} line {}: {e}", path.display(), i + 2))?;
+            let line_no = i + 2;
+            let cells: Vec<&str> = line.split(',').collect();
+            // The width first: every cell below then exists.
+            if cells.len() != names.len() {
+                return Err(TableError::Width {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    cells: cells.len(),
+                    header: names.len(),
+                });
+            }
+            let row: Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
+            let row = row.map_err(|source| TableError::Number {
+                path: path.to_path_buf(),
+                line: line_no,
+                source,
+            })?;
             for (k, &c) in seq_cols.iter().enumerate() {
-                let cell = line.split(',').nth(c).unwrap_or("");
-                let v = cell.parse::<u64>().map_err(|e| {
-                    format!(
-                        "{} line {}: `{}` = {cell:?} is not a sequence number: {e}",
-                        path.display(),
-                        i + 2,
-                        names[c]
-                    )
+                let cell = cells[c];
+                let v = cell.parse::<u64>().map_err(|source| TableError::Seq {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    column: names[c].clone(),
+                    cell: cell.to_string(),
+                    source,
                 })?;
                 seqs[k].push(v);
-            }
-            if row.len() != names.len() {
-                return Err(format!(
-                    "{} line {}: {} cells, header has {}",
-                    path.display(),
-                    i + 2,
-                    row.len(),
-                    names.len()
-                ));
             }
             rows.push(row);
         }
@@ -114,20 +124,20 @@ impl Table {
     }
 
     /// The sequence-number column `name`, exactly, row for row.
-    pub fn seq_col(&self, name: &str) -> Result<&[u64], String> {
+    pub fn seq_col(&self, name: &str) -> Result<&[u64], TableError> {
         let c = self.col(name)?;
         self.seqs
             .get(&c)
             .map(Vec::as_slice)
-            .ok_or_else(|| format!("record column `{name}` is not a sequence number"))
+            .ok_or_else(|| TableError::NotSeq(name.to_string()))
     }
 
     /// Index of column `name`.
-    pub fn col(&self, name: &str) -> Result<usize, String> {
+    pub fn col(&self, name: &str) -> Result<usize, TableError> {
         self.index
             .get(name)
             .copied()
-            .ok_or_else(|| format!("record has no column `{name}`"))
+            .ok_or_else(|| TableError::NoColumn(name.to_string()))
     }
 }
 
@@ -182,7 +192,25 @@ mod tests {
         assert!(t.seq_col("x").is_err());
         std::fs::write(&path, "seq,x\n-1,1\n").unwrap();
         let e = Table::read(&path).unwrap_err();
-        assert!(e.contains("not a sequence number"), "{e}");
+        assert!(e.to_string().contains("not a sequence number"), "{e}");
+        assert!(
+            matches!(&e, TableError::Seq { line: 2, column, .. } if column == "seq"),
+            "{e:?}"
+        );
+        std::fs::write(&path, "seq,x\n1,2\n2\n").unwrap();
+        let e = Table::read(&path).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TableError::Width {
+                    line: 3,
+                    cells: 1,
+                    header: 2,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -5,6 +5,7 @@
 //! The samples are the ones `timing.json` summarises ([`TimingSamples`], read once from the
 //! processes' timing records by [`crate::flight::timing::timing_samples`]).
 
+pub use crate::error::PlotError;
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -68,7 +69,7 @@ pub fn write_timing_histograms(
     dir: &Path,
     samples: &TimingSamples,
     budgets: &TimingConfig,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, PlotError> {
     let mut written = Vec::new();
     for d in distributions(samples, budgets) {
         draw(&d, &dir.join(d.file))?;
@@ -88,8 +89,11 @@ fn histogram(v: &[f64], hi: f64) -> Vec<u64> {
     counts
 }
 
-fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
+fn draw(d: &Distribution, path: &Path) -> Result<(), PlotError> {
+    let err = |source| PlotError::Draw {
+        path: path.to_path_buf(),
+        source,
+    };
     let p: Percentiles = percentiles(d.samples_us.to_vec());
     // The axis spans the whole sample (the max is the point of a timing plot) and the
     // budget line when it is near enough to be read against the data.
@@ -105,22 +109,20 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
     let w = hi / BINS as f64;
 
     let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
+    root.fill(&WHITE).map_err(err)?;
     let caption = format!(
         "{} cycles   p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us",
         p.count, p.p50, p.p99, p.p999, p.max
     );
-    let root = root
-        .titled(d.title, ("sans-serif", 28))
-        .map_err(|e| err(&e))?;
+    let root = root.titled(d.title, ("sans-serif", 28)).map_err(err)?;
     let mut chart = ChartBuilder::on(&root)
         .margin(20)
         .caption(caption, ("sans-serif", 22))
         .x_label_area_size(60)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..hi, (0.8..top * 2.0).log_scale())
-        .map_err(|e| err(&e))?;
-    draw_axes(&mut chart, d.x_label, "cycles per bin (log scale)", 18).map_err(|e| err(&e))?;
+        .map_err(err)?;
+    draw_axes(&mut chart, d.x_label, "cycles per bin (log scale)", 18).map_err(err)?;
     let bar = RGBColor(40, 90, 170);
     chart
         .draw_series(
@@ -133,7 +135,7 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
                     Rectangle::new([(x0, 0.8), (x0 + w, c as f64)], bar.filled())
                 }),
         )
-        .map_err(|e| err(&e))?
+        .map_err(err)?
         .label(format!("cycles, bin width {w:.2} us"))
         .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], bar.filled()));
     let marks = [
@@ -147,7 +149,7 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
                 vec![(x, 0.8), (x, top * 2.0)],
                 color.stroke_width(2),
             ))
-            .map_err(|e| err(&e))?
+            .map_err(err)?
             .label(format!("{name} = {x:.1} us"))
             .legend(line_swatch(color));
     }
@@ -157,12 +159,12 @@ fn draw(d: &Distribution, path: &Path) -> Result<(), String> {
                 vec![(b, 0.8), (b, top * 2.0)],
                 RED.stroke_width(3),
             ))
-            .map_err(|e| err(&e))?
+            .map_err(err)?
             .label(format!("{name} = {b:.0} us"))
             .legend(line_swatch(RED));
     }
-    draw_legend(&mut chart, 18).map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
+    draw_legend(&mut chart, 18).map_err(err)?;
+    root.present().map_err(err)?;
     Ok(())
 }
 

@@ -41,8 +41,8 @@ fn fly_nominal() -> Result<Nominal, String> {
         &std::fs::read_to_string(dir.join("summary.json")).map_err(|e| e.to_string())?,
     )
     .map_err(|e| e.to_string())?;
-    let rows = evaluate(&dir)?;
-    let table = FlightTable::read(&dir.join("flight.csv"))?;
+    let rows = evaluate(&dir).map_err(|e| e.to_string())?;
+    let table = FlightTable::read(&dir.join("flight.csv")).map_err(|e| e.to_string())?;
     Ok(Nominal {
         dir,
         rows,

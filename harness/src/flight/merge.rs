@@ -9,7 +9,9 @@ use zulu_msgs::FlightPhase;
 
 use super::orbit::{elements, OrbitElements};
 use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
-use crate::table::Table;
+use crate::table::{Table, TableError};
+
+pub use crate::error::MergeError;
 
 /// The columns of `flight.csv`, in order, named exactly as issue 5 lists them.
 pub const FLIGHT_COLUMNS: [&str; 44] = [
@@ -153,29 +155,40 @@ pub struct Mismatches {
 }
 
 impl Mismatches {
-    /// The mismatches that fail any run, in words (`lockstep`: unanswered truth rows too).
-    pub fn problems(&self, lockstep: bool) -> Vec<String> {
+    /// The mismatches that fail any run (`lockstep`: unanswered truth rows too).
+    pub fn problems(&self, lockstep: bool) -> Vec<PairingProblem> {
         let mut p = Vec::new();
-        if let Some(seq) = self.first_answer_without_truth {
-            p.push(format!(
-                "records do not pair up: {} FSW answer(s) to accepted frames have no plant truth row (first: seq {seq}; plant side missing)",
-                self.answers_without_truth
-            ));
+        if let Some(first_seq) = self.first_answer_without_truth {
+            p.push(PairingProblem::AnswersWithoutTruth {
+                count: self.answers_without_truth,
+                first_seq,
+            });
         }
-        if let Some(seq) = self.first_duplicate_truth {
-            p.push(format!(
-                "records do not pair up: {} plant truth row(s) repeat a seq (first: seq {seq}; plant side)",
-                self.duplicate_truth
-            ));
+        if let Some(first_seq) = self.first_duplicate_truth {
+            p.push(PairingProblem::DuplicateTruth {
+                count: self.duplicate_truth,
+                first_seq,
+            });
         }
-        if let (true, Some(seq)) = (lockstep, self.first_truth_without_answer) {
-            p.push(format!(
-                "records do not pair up: {} plant truth row(s) have no FSW answer (first: seq {seq}; FSW side missing)",
-                self.truth_without_answer
-            ));
+        if let (true, Some(first_seq)) = (lockstep, self.first_truth_without_answer) {
+            p.push(PairingProblem::TruthWithoutAnswer {
+                count: self.truth_without_answer,
+                first_seq,
+            });
         }
         p
     }
+}
+
+/// One way the records failed to pair up by `seq`, with its count and first seq.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PairingProblem {
+    #[error("records do not pair up: {count} FSW answer(s) to accepted frames have no plant truth row (first: seq {first_seq}; plant side missing)")]
+    AnswersWithoutTruth { count: u64, first_seq: u64 },
+    #[error("records do not pair up: {count} plant truth row(s) repeat a seq (first: seq {first_seq}; plant side)")]
+    DuplicateTruth { count: u64, first_seq: u64 },
+    #[error("records do not pair up: {count} plant truth row(s) have no FSW answer (first: seq {first_seq}; FSW side missing)")]
+    TruthWithoutAnswer { count: u64, first_seq: u64 },
 }
 
 #[derive(Debug, Clone)]
@@ -194,7 +207,7 @@ fn push_f64(out: &mut String, v: f64) {
 }
 
 /// Writes `flight.csv` into `dir` from `plant_truth.csv` and `fsw_record.csv`.
-pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
+pub fn merge_flight(dir: &Path) -> Result<FlightFacts, MergeError> {
     let truth = Table::read(&dir.join(format!("{PLANT_TRUTH_STEM}.csv")))?;
     let fsw = Table::read(&dir.join(format!("{FSW_RECORD_STEM}.csv")))?;
     merge_flight_tables(dir, &truth, &fsw)
@@ -202,7 +215,11 @@ pub fn merge_flight(dir: &Path) -> Result<FlightFacts, String> {
 
 /// As [`merge_flight`], from the `plant_truth` and `fsw_record` tables already in memory
 /// (the conversion keeps them: `record_csv::RunTables`); writes `dir/flight.csv`.
-pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<FlightFacts, String> {
+pub fn merge_flight_tables(
+    dir: &Path,
+    truth: &Table,
+    fsw: &Table,
+) -> Result<FlightFacts, MergeError> {
     let mut mismatches = Mismatches::default();
     let tseqs = truth.seq_col("seq")?;
     let mut by_seq: std::collections::HashMap<u64, usize> =
@@ -222,7 +239,7 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
             }
         }
     }
-    let sources = |list: &[(&str, &str, bool)]| -> Result<Vec<(usize, bool)>, String> {
+    let sources = |list: &[(&str, &str, bool)]| -> Result<Vec<(usize, bool)>, TableError> {
         list.iter()
             .map(|(_, col, deg)| truth.col(col).map(|c| (c, *deg)))
             .collect()
@@ -237,6 +254,7 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
     let cseqs = fsw.seq_col("command.seq")?;
     let caccepted = fsw.col("telemetry.frames_accepted")?;
     let cground_hold = fsw.col("telemetry.ground_safe_hold")?;
+    // Every FSW record has all five counters: a missing one fails the merge, named.
     let rejected_cols = [
         "non_finite",
         "out_of_range",
@@ -244,7 +262,9 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
         "out_of_order",
         "stale",
     ]
-    .map(|c| fsw.col(&format!("telemetry.rejected_{c}")));
+    .iter()
+    .map(|c| fsw.col(&format!("telemetry.rejected_{c}")))
+    .collect::<Result<Vec<usize>, _>>()?;
 
     let mut out = String::with_capacity(fsw.rows.len() * 500);
     out.push_str(&FLIGHT_COLUMNS.join(","));
@@ -339,10 +359,7 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
         facts.final_t_s = t;
         facts.final_alt_ft = trow[calt];
         facts.final_phase = phase.to_string();
-        facts.fsw_rejected_frames = rejected_cols
-            .iter()
-            .map(|c| c.as_ref().map(|&c| frow[c] as u64).unwrap_or(0))
-            .sum();
+        facts.fsw_rejected_frames = rejected_cols.iter().map(|&c| frow[c] as u64).sum();
     }
     // The last truth row may be a frame the flight stopped on (sent, never answered).
     let n = answered.len().saturating_sub(1);
@@ -366,8 +383,8 @@ pub fn merge_flight_tables(dir: &Path, truth: &Table, fsw: &Table) -> Result<Fli
             facts.fsw_rejections.push((short, last[c] as u64));
         }
     }
-    std::fs::write(dir.join("flight.csv"), out)
-        .map_err(|e| format!("cannot write flight.csv: {e}"))?;
+    let path = dir.join("flight.csv");
+    std::fs::write(&path, out).map_err(|source| MergeError::Write { path, source })?;
     Ok(facts)
 }
 
@@ -401,7 +418,8 @@ pub fn summary_json(
         "maxq_psf": facts.maxq_psf,
         "maxq_time_s": facts.maxq_time_s,
         "max_qalpha_psf_deg": facts.max_qalpha_psf_deg,
-        "rejected_frames": extra["plant_rejected_commands"].as_u64().unwrap_or(0) + facts.fsw_rejected_frames,
+        // Unknown (null) without the plant's stats, never a guess.
+        "rejected_frames": extra["plant_rejected_commands"].as_u64().map(|p| p + facts.fsw_rejected_frames),
         "fsw_rejected_frames": facts.fsw_rejected_frames,
         "bus_rejected_total": bus_rejected_total,
         "bus_rejected": {
@@ -478,6 +496,10 @@ mod tests {
             "telemetry.ground_safe_hold",
             "telemetry.frames_accepted",
             "telemetry.rejected_out_of_range",
+            "telemetry.rejected_non_finite",
+            "telemetry.rejected_duplicate",
+            "telemetry.rejected_out_of_order",
+            "telemetry.rejected_stale",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -491,7 +513,9 @@ mod tests {
                 } else {
                     rejected += 1.0;
                 }
-                vec![s as f64, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, accepted, rejected]
+                vec![
+                    s as f64, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, accepted, rejected, 0.0, 0.0, 0.0, 0.0,
+                ]
             })
             .collect();
         let mut fseqs = std::collections::HashMap::new();
@@ -534,7 +558,7 @@ mod tests {
         assert_eq!(f.rows, 9, "every pair merged, none dropped after the gap");
         assert_eq!(f.mismatches.answers_without_truth, 1);
         assert_eq!(f.mismatches.first_answer_without_truth, Some(4));
-        let p = f.mismatches.problems(false).join("; ");
+        let p = crate::error::join(&f.mismatches.problems(false));
         assert!(p.contains("seq 4") && p.contains("plant side"), "{p}");
     }
 
@@ -561,14 +585,14 @@ mod tests {
         assert_eq!((m.duplicate_truth, m.first_duplicate_truth), (1, Some(6)));
         assert_eq!(m.foreign_frames_answered, 1);
         assert_eq!(m.answers_without_truth, 0);
-        let lockstep = m.problems(true).join("; ");
+        let lockstep = crate::error::join(&m.problems(true));
         assert!(
             lockstep.contains("seq 3") && lockstep.contains("FSW side"),
             "{lockstep}"
         );
         assert!(lockstep.contains("seq 6"), "{lockstep}");
         // Real time holds the last command for a frame it missed: not a mismatch there.
-        assert!(!m.problems(false).join("; ").contains("seq 3"));
+        assert!(!crate::error::join(&m.problems(false)).contains("seq 3"));
     }
 
     #[test]

@@ -7,7 +7,7 @@ use serde_json::json;
 
 use super::percentiles::{percentiles, Percentiles};
 use crate::config::TimingConfig;
-use crate::table::Table;
+use crate::table::{Table, TableError};
 
 /// The measured distributions and counts of one real-time run.
 #[derive(Debug, Clone)]
@@ -34,7 +34,7 @@ pub struct TimingSamples {
     pub sensor_to_command_us: Vec<f64>,
 }
 
-fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<f64>, String> {
+fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<f64>, TableError> {
     let c = t.col(col)?;
     Ok(t.rows
         .iter()
@@ -44,7 +44,7 @@ fn column_us(t: &Table, col: &str, keep: impl Fn(&[f64]) -> bool) -> Result<Vec<
 }
 
 /// Reads `fsw_timing.csv` and `plant_timing.csv` in `dir`.
-pub fn timing_samples(dir: &Path) -> Result<TimingSamples, String> {
+pub fn timing_samples(dir: &Path) -> Result<TimingSamples, TableError> {
     let fsw = Table::read(&dir.join("fsw_timing.csv"))?;
     let plant = Table::read(&dir.join("plant_timing.csv"))?;
     let had = fsw.col("had_frame")?;

@@ -5,6 +5,8 @@
 //! The bounds are the table's nominal +/- tolerance, unchanged; the seed's figures they come
 //! from are cited per row (seed section 3.2, Figs. 3.21-3.31, lines ~1300-1380).
 
+pub use crate::error::EnvelopeError;
+use crate::error::FlightTableError;
 use std::path::Path;
 
 use super::flight_table::FlightTable;
@@ -65,7 +67,7 @@ fn min_over(v: &[f64], r: std::ops::Range<usize>) -> f64 {
 
 /// Evaluates every envelope row on the run in `dir` (`flight.csv`, `fsw_record.csv`,
 /// `summary.json`).
-pub fn evaluate(dir: &Path) -> Result<Vec<EnvelopeRow>, String> {
+pub fn evaluate(dir: &Path) -> Result<Vec<EnvelopeRow>, EnvelopeError> {
     evaluate_flight(dir, &FlightTable::read(&dir.join("flight.csv"))?, None)
 }
 
@@ -76,12 +78,12 @@ pub fn evaluate_flight(
     dir: &Path,
     ft: &FlightTable,
     fsw: Option<&Table>,
-) -> Result<Vec<EnvelopeRow>, String> {
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json"))
-            .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?,
-    )
-    .map_err(|e| format!("summary.json: {e}"))?;
+) -> Result<Vec<EnvelopeRow>, EnvelopeError> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|source| EnvelopeError::SummaryRead { path, source })?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(EnvelopeError::SummaryJson)?;
     match fsw {
         Some(fsw) => evaluate_tables(ft, fsw, &summary),
         None => {
@@ -96,10 +98,10 @@ pub fn evaluate_tables(
     ft: &FlightTable,
     fsw: &Table,
     summary: &serde_json::Value,
-) -> Result<Vec<EnvelopeRow>, String> {
+) -> Result<Vec<EnvelopeRow>, EnvelopeError> {
     let num = |k: &str| summary[k].as_f64().unwrap_or(f64::NAN);
     let t = ft.col("t_s")?;
-    let end = *t.last().ok_or("flight.csv has no rows")?;
+    let end = *t.last().ok_or(FlightTableError::NoRows)?;
     let t_ins = summary["insertion_time_s"].as_f64().unwrap_or(end);
     let (qbar, qa) = (ft.col("qbar_psf")?, ft.col("qalpha_psf_deg")?);
     let (alpha, beta, gamma, theta, heading) = (

@@ -4,6 +4,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+pub use crate::error::FlightTableError;
+
 /// One run's `flight.csv`, column-major.
 #[derive(Debug, Clone, Default)]
 pub struct FlightTable {
@@ -17,15 +19,21 @@ pub struct FlightTable {
 
 impl FlightTable {
     /// Reads `path` (a `flight.csv` written by `flight::merge`).
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self, FlightTableError> {
+        let text = std::fs::read_to_string(path).map_err(|source| FlightTableError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text).map_err(|e| FlightTableError::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })
     }
 
     /// Parses the text of a `flight.csv`.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, FlightTableError> {
         let mut lines = text.lines();
-        let header = lines.next().ok_or("empty file")?;
+        let header = lines.next().ok_or(FlightTableError::Empty)?;
         let names: Vec<String> = header.split(',').map(str::to_string).collect();
         let phase_col = names.iter().position(|n| n == "phase");
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
@@ -33,12 +41,11 @@ impl FlightTable {
         for (i, line) in lines.enumerate() {
             let cells: Vec<&str> = line.split(',').collect();
             if cells.len() != names.len() {
-                return Err(format!(
-                    "line {}: {} cells, header has {}",
-                    i + 2,
-                    cells.len(),
-                    names.len()
-                ));
+                return Err(FlightTableError::Width {
+                    line: i + 2,
+                    cells: cells.len(),
+                    header: names.len(),
+                });
             }
             for (c, cell) in cells.iter().enumerate() {
                 if Some(c) == phase_col {
@@ -46,7 +53,11 @@ impl FlightTable {
                 } else {
                     let v = cell
                         .parse::<f64>()
-                        .map_err(|e| format!("line {} column `{}`: {e}", i + 2, names[c]))?;
+                        .map_err(|source| FlightTableError::Number {
+                            line: i + 2,
+                            column: names[c].clone(),
+                            source,
+                        })?;
                     cols[c].push(v);
                 }
             }
@@ -74,18 +85,26 @@ impl FlightTable {
     }
 
     /// Column `name`, or an error naming it.
-    pub fn col(&self, name: &str) -> Result<&[f64], String> {
+    pub fn col(&self, name: &str) -> Result<&[f64], FlightTableError> {
         self.columns
             .get(name)
             .map(Vec::as_slice)
-            .ok_or_else(|| format!("flight.csv has no column `{name}`"))
+            .ok_or_else(|| FlightTableError::NoColumn(name.to_string()))
+    }
+
+    /// The last `t_s`: when the run's record ends.
+    pub fn end_t_s(&self) -> Result<f64, FlightTableError> {
+        self.col("t_s")?
+            .last()
+            .copied()
+            .ok_or(FlightTableError::NoRows)
     }
 
     /// The row whose `t_s` is nearest to `t_s` (rows are 1/rate apart).
-    pub fn row_at(&self, t_s: f64) -> Result<usize, String> {
+    pub fn row_at(&self, t_s: f64) -> Result<usize, FlightTableError> {
         let t = self.col("t_s")?;
         if t.is_empty() {
-            return Err("flight.csv has no rows".into());
+            return Err(FlightTableError::NoRows);
         }
         let i = t.partition_point(|&x| x < t_s).min(t.len() - 1);
         let best = if i > 0 && (t[i - 1] - t_s).abs() <= (t[i] - t_s).abs() {
@@ -97,13 +116,13 @@ impl FlightTable {
     }
 
     /// `column` at the row nearest to `t_s`.
-    pub fn at(&self, column: &str, t_s: f64) -> Result<f64, String> {
+    pub fn at(&self, column: &str, t_s: f64) -> Result<f64, FlightTableError> {
         let i = self.row_at(t_s)?;
         Ok(self.col(column)?[i])
     }
 
     /// Indices of the rows with `lo <= t_s <= hi`.
-    pub fn window(&self, lo: f64, hi: f64) -> Result<std::ops::Range<usize>, String> {
+    pub fn window(&self, lo: f64, hi: f64) -> Result<std::ops::Range<usize>, FlightTableError> {
         let t = self.col("t_s")?;
         let a = t.partition_point(|&x| x < lo);
         let b = t.partition_point(|&x| x <= hi);
@@ -125,6 +144,21 @@ mod tests {
         assert_eq!(t.at("alt_ft", 0.009).unwrap(), 101.0);
         assert_eq!(t.window(0.005, 1.0).unwrap(), 1..2);
         assert!(t.col("nope").is_err());
-        assert!(FlightTable::parse("t_s,phase\n1.0\n").is_err());
+        assert!(matches!(
+            FlightTable::parse("t_s,phase\n1.0\n"),
+            Err(FlightTableError::Width {
+                line: 2,
+                cells: 1,
+                header: 2
+            })
+        ));
+        assert!(matches!(
+            FlightTable::parse("t_s,phase\nx,drift\n"),
+            Err(FlightTableError::Number { line: 2, ref column, .. }) if column == "t_s"
+        ));
+        assert!(matches!(
+            FlightTable::parse("t_s,phase\n").unwrap().end_t_s(),
+            Err(FlightTableError::NoRows)
+        ));
     }
 }

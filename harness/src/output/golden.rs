@@ -3,6 +3,8 @@
 //! than the tolerances of issue 5 anywhere in flight. Updating the golden is an explicit step
 //! (`ZULU_UPDATE_GOLDEN=1`, see `docs/flight_records.md`).
 
+use crate::error::FlightTableError;
+pub use crate::error::GoldenError;
 use std::fmt::Write as _;
 
 use super::flight_table::FlightTable;
@@ -74,13 +76,12 @@ pub fn golden_summary(summary: &serde_json::Value) -> serde_json::Value {
 }
 
 /// The run's history at whole multiples of `every_s`, as CSV.
-pub fn decimate(table: &FlightTable, every_s: f64) -> Result<String, String> {
+pub fn decimate(table: &FlightTable, every_s: f64) -> Result<String, FlightTableError> {
     let cols: Vec<&[f64]> = HISTORY_COLUMNS
         .iter()
         .map(|c| table.col(c))
         .collect::<Result<_, _>>()?;
-    let t = table.col("t_s")?;
-    let end = t.last().copied().unwrap_or(0.0);
+    let end = table.end_t_s()?;
     let mut out = HISTORY_COLUMNS.join(",");
     out.push('\n');
     let mut k = 0u64;
@@ -129,18 +130,19 @@ pub fn compare(
     table: &FlightTable,
     summary: &serde_json::Value,
     tol: &Tolerances,
-) -> Result<Vec<Deviation>, String> {
-    let g = FlightTable::parse(golden_history).map_err(|e| format!("golden history: {e}"))?;
+) -> Result<Vec<Deviation>, GoldenError> {
+    let g = FlightTable::parse(golden_history).map_err(GoldenError::History)?;
     let gmaxq = golden_summary["maxq_psf"]
         .as_f64()
-        .ok_or("golden summary has no maxq_psf")?;
-    let run_end = table.col("t_s")?.last().copied().unwrap_or(0.0);
-    let gt = g.col("t_s")?;
-    let golden_end = gt.last().copied().unwrap_or(0.0);
+        .ok_or(GoldenError::NoGoldenMaxq)?;
+    let run_end = table.end_t_s()?;
+    let gt = g.col("t_s").map_err(GoldenError::History)?;
+    let golden_end = g.end_t_s().map_err(GoldenError::History)?;
     if run_end + 0.5 < golden_end {
-        return Err(format!(
-            "the run ends at {run_end:.2} s, the golden at {golden_end:.2} s"
-        ));
+        return Err(GoldenError::RunTooShort {
+            run_end_s: run_end,
+            golden_end_s: golden_end,
+        });
     }
     // (quantity, column, relative?, tolerance, reference for relative: the value or MaxQ)
     let specs: [(&str, &str, Option<f64>, f64); 5] = [
@@ -167,13 +169,14 @@ pub fn compare(
     ];
     let mut out = Vec::new();
     for (quantity, col, reference, tolerance) in specs {
-        let (gc, rc) = (g.col(col)?, table.col(col)?);
+        let (gc, rc) = (g.col(col).map_err(GoldenError::History)?, table.col(col)?);
         let mut worst = Deviation {
             quantity,
             worst: 0.0,
             at_t_s: 0.0,
-            golden: gc.first().copied().unwrap_or(0.0),
-            run: rc.first().copied().unwrap_or(0.0),
+            // Both have rows (their ends above): the first of each.
+            golden: gc[0],
+            run: rc[0],
             tolerance,
         };
         for (i, &t) in gt.iter().enumerate() {

@@ -15,9 +15,12 @@
 //! its bytes go into the mcap as they are; only its `stamp` and `seq` are decoded, for the
 //! log time and the sequence.
 
+pub use crate::error::McapError;
+use crate::error::MessagesError;
 use std::collections::BTreeMap;
 use std::io::BufWriter;
 use std::path::Path;
+use zulu_runtime::record_file::RecordError;
 
 use serde::Serialize;
 use zulu_bus::{BusMessage, Topic};
@@ -56,9 +59,9 @@ pub use zulu_runtime::record_file::CDR_LE_HEADER;
 
 /// `msg` as a ROS 2 serialized message: CDR_LE header, then little-endian CDR (the bytes a
 /// record file holds per message).
-pub fn cdr_bytes<T: Serialize>(msg: &T) -> Result<Vec<u8>, String> {
+pub fn cdr_bytes<T: Serialize>(msg: &T) -> Result<Vec<u8>, RecordError> {
     let mut out = Vec::new();
-    zulu_runtime::record_file::append_cdr(&mut out, msg).map_err(|e| e.to_string())?;
+    zulu_runtime::record_file::append_cdr(&mut out, msg)?;
     Ok(out)
 }
 
@@ -152,15 +155,15 @@ fn part_messages<'a, T: BusMessage>(
     file: &'a RecordFile,
     part: usize,
     stamp_seq: fn(&T) -> (Time, u64),
-) -> Result<Vec<Recorded<'a>>, String> {
+) -> Result<Vec<Recorded<'a>>, MessagesError> {
     match file.header.parts.get(part) {
         Some(p) if p == T::ROS_TYPE => {}
         other => {
-            return Err(format!(
-                "part {part} of its rows is {}, expected {}",
-                other.map_or("missing", String::as_str),
-                T::ROS_TYPE
-            ))
+            return Err(MessagesError::PartType {
+                part,
+                found: other.cloned(),
+                expected: T::ROS_TYPE,
+            })
         }
     }
     let (msgs, _) = file.row_messages();
@@ -170,7 +173,8 @@ fn part_messages<'a, T: BusMessage>(
         .step_by(k)
         .enumerate()
         .map(|(i, &data)| {
-            let m: T = decode_message(data).map_err(|e| format!("row {i}: {e}"))?;
+            let m: T =
+                decode_message(data).map_err(|source| MessagesError::Row { row: i, source })?;
             let (stamp, seq) = stamp_seq(&m);
             Ok((nanos(stamp), nanos(stamp), seq as u32, data))
         })
@@ -180,15 +184,15 @@ fn part_messages<'a, T: BusMessage>(
 /// The ground-command record's two channels ([`GROUND_TOPICS`]), each message as recorded:
 /// the command (sequence: its `seq`; publish time: its stamp) and the verdict (sequence and
 /// publish time its own), both logged at the verdict's stamp.
-fn ground_messages(file: &RecordFile) -> Result<[Vec<Recorded<'_>>; 2], String> {
+fn ground_messages(file: &RecordFile) -> Result<[Vec<Recorded<'_>>; 2], MessagesError> {
     file.expect::<GroundCommandRecord>()
-        .map_err(|e| e.to_string())?;
+        .map_err(MessagesError::Layout)?;
     let (msgs, _) = file.row_messages();
     let (mut commands, mut verdicts) = (Vec::new(), Vec::new());
     for (i, row) in msgs.chunks_exact(2).enumerate() {
-        let c: GroundCommand = decode_message(row[0]).map_err(|e| format!("row {i}: {e}"))?;
-        let v: GroundCommandVerdict =
-            decode_message(row[1]).map_err(|e| format!("row {i}: {e}"))?;
+        let row_err = |source| MessagesError::Row { row: i, source };
+        let c: GroundCommand = decode_message(row[0]).map_err(row_err)?;
+        let v: GroundCommandVerdict = decode_message(row[1]).map_err(row_err)?;
         let at = nanos(v.stamp);
         commands.push((at, nanos(c.stamp), c.seq as u32, row[0]));
         verdicts.push((at, at, v.seq as u32, row[1]));
@@ -199,7 +203,7 @@ fn ground_messages(file: &RecordFile) -> Result<[Vec<Recorded<'_>>; 2], String> 
 fn source_messages<'a>(
     file: &'a RecordFile,
     src: &RecordSource,
-) -> Result<Vec<Recorded<'a>>, String> {
+) -> Result<Vec<Recorded<'a>>, MessagesError> {
     let p = src.part;
     match src.topic {
         Topic::SensorFrame => part_messages::<SensorFrame>(file, p, |m| (m.stamp, m.seq)),
@@ -229,19 +233,29 @@ fn schema_of(topic: Topic) -> (&'static str, String) {
 }
 
 /// Writes `dir/flight.mcap` from the binary record files in `dir` (each read once).
-pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
+pub fn write_mcap(dir: &Path) -> Result<McapReport, McapError> {
     let rec_path = |stem: &str| dir.join(format!("{stem}.{}", crate::record_csv::RECORD_EXT));
     let mut files: BTreeMap<&str, RecordFile> = BTreeMap::new();
     for src in &SOURCES {
         if !files.contains_key(src.stem) {
-            let file = RecordFile::read(&rec_path(src.stem))
-                .map_err(|e| format!("no record of {}: {e}", ros_topic(src.topic)))?;
+            let file =
+                RecordFile::read(&rec_path(src.stem)).map_err(|source| McapError::NoRecord {
+                    topic: ros_topic(src.topic),
+                    source,
+                })?;
             files.insert(src.stem, file);
         }
     }
     let path = dir.join("flight.mcap");
-    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mcap_err = |e: mcap::McapError| format!("{}: {e}", path.display());
+    let io_err = |source| McapError::Io {
+        path: path.clone(),
+        source,
+    };
+    let file = std::fs::File::create(&path).map_err(io_err)?;
+    let mcap_err = |source| McapError::Write {
+        path: path.clone(),
+        source,
+    };
     // zstd level 1 (the crate's default is 3): ~2x faster to write, ~10 % larger file.
     let mut w = mcap::WriteOptions::new()
         .compression_level(1)
@@ -249,19 +263,24 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
         .map_err(mcap_err)?;
     let ground_path = rec_path(crate::record_csv::GROUND_COMMANDS_STEM);
     let ground = match ground_path.is_file() {
-        true => Some(RecordFile::read(&ground_path).map_err(|e| e.to_string())?),
+        true => Some(RecordFile::read(&ground_path).map_err(McapError::GroundRecord)?),
         false => None,
     };
     let mut channels: Vec<(String, (&str, String), Vec<Recorded>)> = Vec::new();
     for src in &SOURCES {
         let topic = ros_topic(src.topic);
-        let msgs = source_messages(&files[src.stem], src)
-            .map_err(|e| format!("{}: {topic}: {e}", rec_path(src.stem).display()))?;
+        let msgs = source_messages(&files[src.stem], src).map_err(|source| McapError::Source {
+            file: rec_path(src.stem),
+            topic: topic.clone(),
+            source: Box::new(source),
+        })?;
         channels.push((topic, schema_of(src.topic), msgs));
     }
     if let Some(file) = &ground {
-        let [commands, verdicts] =
-            ground_messages(file).map_err(|e| format!("{}: {e}", ground_path.display()))?;
+        let [commands, verdicts] = ground_messages(file).map_err(|source| McapError::Ground {
+            file: ground_path.clone(),
+            source: Box::new(source),
+        })?;
         let [c, v] = GROUND_TOPICS.map(str::to_string);
         channels.push((c, s::<GroundCommand>(), commands));
         channels.push((v, s::<GroundCommandVerdict>(), verdicts));
@@ -302,7 +321,8 @@ pub fn write_mcap(dir: &Path) -> Result<McapReport, String> {
     }
     w.finish().map_err(mcap_err)?;
     drop(w);
-    report.bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    // The file just written: its size must be there to be had.
+    report.bytes = std::fs::metadata(&path).map_err(io_err)?.len();
     Ok(report)
 }
 
@@ -364,6 +384,11 @@ mod tests {
         }
         std::fs::remove_file(dir.join("plant_health.rec")).unwrap();
         let err = write_mcap(&dir).unwrap_err();
+        assert!(
+            matches!(&err, McapError::NoRecord { topic, .. } if topic == "/zulu/plant/health"),
+            "{err:?}"
+        );
+        let err = err.to_string();
         assert!(
             err.contains("/zulu/plant/health") && err.contains("plant_health.rec"),
             "{err}"

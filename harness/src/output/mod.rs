@@ -10,6 +10,7 @@ pub mod golden;
 pub mod mcap_record;
 pub mod plots;
 
+pub use crate::error::{McapError, OutputError};
 use std::path::Path;
 
 /// What [`write_run_outputs`] produced.
@@ -26,7 +27,7 @@ pub struct OutputReport {
 /// Dropping it waits for the file.
 pub struct McapJob(Option<McapState>);
 
-type McapResult = Result<mcap_record::McapReport, String>;
+type McapResult = Result<mcap_record::McapReport, McapError>;
 
 enum McapState {
     Running(std::thread::JoinHandle<McapResult>),
@@ -51,11 +52,9 @@ impl McapJob {
     /// Waits for the file; what was written.
     pub fn finish(mut self) -> McapResult {
         match self.0.take() {
-            Some(McapState::Running(t)) => t
-                .join()
-                .map_err(|_| "flight.mcap writer panicked".to_string())?,
+            Some(McapState::Running(t)) => t.join().map_err(|_| McapError::Panicked)?,
             Some(McapState::Done(r)) => r,
-            None => Err("flight.mcap: finished twice".into()),
+            None => Err(McapError::FinishedTwice),
         }
     }
 }
@@ -72,7 +71,7 @@ impl Drop for McapJob {
 /// the binary record files (`*.rec`; `zulu fly` deletes them once its outputs are written),
 /// the CSV record files, `flight.csv` and `summary.json` already there. The envelope is reported,
 /// not enforced (dispersed or short runs are not expected to meet it).
-pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, String> {
+pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, OutputError> {
     finish_run_outputs(dir, McapJob::start(dir), None)
 }
 
@@ -83,7 +82,7 @@ pub fn finish_run_outputs(
     dir: &Path,
     mcap: McapJob,
     fsw: Option<&crate::table::Table>,
-) -> Result<OutputReport, String> {
+) -> Result<OutputReport, OutputError> {
     let _ = std::fs::remove_file(dir.join("envelope.md"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));
     let table = flight_table::FlightTable::read(&dir.join("flight.csv"))?;
@@ -96,7 +95,7 @@ pub fn finish_run_outputs(
         let envelope = match envelope {
             Ok(handle) => handle
                 .join()
-                .unwrap_or_else(|_| Err("the envelope thread panicked".to_string())),
+                .unwrap_or(Err(envelope::EnvelopeError::Panicked)),
             Err(_) => envelope::evaluate_flight(dir, &table, fsw),
         };
         (plots, envelope)

@@ -3,6 +3,7 @@
 //! labelled with units, so they can be laid beside the seed's. Colours follow the seed where
 //! its text names them (Fig. 3.21: gamma blue, alpha green, beta red).
 
+pub use crate::error::PlotError;
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -300,14 +301,15 @@ fn pad(lo: f64, hi: f64) -> (f64, f64) {
 /// Points drawn per line: enough for the 1200-px-wide figures, few enough to draw fast.
 const MAX_POINTS: usize = 6000;
 
-fn draw(table: &FlightTable, fig: &Figure, path: &Path) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
+fn draw(table: &FlightTable, fig: &Figure, path: &Path) -> Result<(), PlotError> {
+    let err = |source| PlotError::Draw {
+        path: path.to_path_buf(),
+        source,
+    };
     let height = 120 + 420 * fig.panels.len() as u32;
     let root = BitMapBackend::new(path, (1400, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root
-        .titled(fig.title, ("sans-serif", 30))
-        .map_err(|e| err(&e))?;
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(fig.title, ("sans-serif", 30)).map_err(err)?;
     let subtitle = "Zulu 6-DOF SIL, release to orbit insertion (zulu fly)";
     let areas = root.split_evenly((fig.panels.len(), 1));
     let n = table.len();
@@ -337,25 +339,28 @@ fn draw(table: &FlightTable, fig: &Figure, path: &Path) -> Result<(), String> {
         if k == 0 {
             b.caption(subtitle, ("sans-serif", 18));
         }
-        let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| err(&e))?;
-        draw_axes(&mut chart, panel.x_label, panel.y_label, 16).map_err(|e| err(&e))?;
+        let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+        draw_axes(&mut chart, panel.x_label, panel.y_label, 16).map_err(err)?;
         for (l, pts) in panel.lines.iter().zip(data) {
             let color = l.color;
             chart
                 .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                .map_err(|e| err(&e))?
+                .map_err(err)?
                 .label(l.legend)
                 .legend(line_swatch(color));
         }
-        draw_legend(&mut chart, 16).map_err(|e| err(&e))?;
+        draw_legend(&mut chart, 16).map_err(err)?;
     }
-    root.present().map_err(|e| err(&e))?;
+    root.present().map_err(err)?;
     Ok(())
 }
 
 /// Draws every figure of seed section 3.2 into `out_dir`; returns the file names.
-pub fn write_plots(table: &FlightTable, out_dir: &Path) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+pub fn write_plots(table: &FlightTable, out_dir: &Path) -> Result<Vec<String>, PlotError> {
+    std::fs::create_dir_all(out_dir).map_err(|source| PlotError::Dir {
+        path: out_dir.to_path_buf(),
+        source,
+    })?;
     let mut written = Vec::new();
     for fig in figures() {
         draw(table, &fig, &out_dir.join(fig.file))?;
