@@ -546,7 +546,47 @@ mod tests {
         assert_eq!(csv.lines().count(), 11);
         assert_eq!(f.mismatches, Mismatches::default());
         assert!(f.mismatches.problems(true).is_empty());
-        assert_eq!(f.fsw_rejections, vec![("frames_out_of_range".into(), 0)]);
+        let names: Vec<&str> = f.fsw_rejections.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "frames_out_of_range",
+                "frames_non_finite",
+                "frames_duplicate",
+                "frames_out_of_order",
+                "frames_stale"
+            ]
+        );
+        assert!(f.fsw_rejections.iter().all(|(_, n)| *n == 0));
+    }
+
+    #[test]
+    fn a_missing_fsw_counter_column_fails_the_merge_named() {
+        let all: Vec<u64> = (0..3).collect();
+        let answers: Vec<(u64, bool)> = all.iter().map(|&s| (s, true)).collect();
+        let (truth, fsw) = tables(&all, &answers);
+        let keep: Vec<usize> = (0..fsw.names.len())
+            .filter(|&c| fsw.names[c] != "telemetry.rejected_stale")
+            .collect();
+        let names = keep.iter().map(|&c| fsw.names[c].clone()).collect();
+        let rows = fsw
+            .rows
+            .iter()
+            .map(|r| keep.iter().map(|&c| r[c]).collect())
+            .collect();
+        let fsw = Table::from_rows(names, rows);
+        let dir = std::env::temp_dir().join(format!("zulu_merge_missing_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let e = merge_flight_tables(&dir, &truth, &fsw).unwrap_err();
+        assert!(
+            matches!(&e, MergeError::Table(TableError::NoColumn(c)) if c == "telemetry.rejected_stale"),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "record has no column `telemetry.rejected_stale`"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
