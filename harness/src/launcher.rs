@@ -12,7 +12,7 @@ use crate::config::{ConfigError, FswSection, LaunchConfig, Mode, Section};
 use crate::error::{BinaryError, OutputError, PlotError};
 use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
 use crate::flight::merge::{MergeError, PairingProblem};
-use crate::flight::timing::{timing_samples, TimingReport};
+use crate::flight::timing::{timing_samples, BrokenBudget, TimingReport};
 use crate::record_csv::ConversionFailed;
 use crate::table::TableError;
 use zulu_bus::iox2::PrefixError;
@@ -197,7 +197,7 @@ pub enum Problem {
     TimingHistograms(#[source] PlotError),
     /// A `[timing]` budget the run broke, with the figures (`TimingReport::broken_budgets`).
     #[error("timing budget broken: {0}")]
-    TimingBudget(String),
+    TimingBudget(#[source] BrokenBudget),
     #[error("no timing record: {0}")]
     NoTimingRecord(#[source] TableError),
     #[error("run outputs: {0}")]

@@ -20,6 +20,19 @@ pub struct TimingReport {
     pub sensor_to_command_us: Percentiles,
 }
 
+/// A `[timing]` budget a real-time run broke, with the measured figure and the budget.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BrokenBudget {
+    #[error("FSW compute time: max {max_us:.1} us > budget {budget_us:.1} us (over by {:.1} us)", max_us - budget_us)]
+    Compute { max_us: f64, budget_us: f64 },
+    #[error("release jitter: p99.9 {p999_us:.1} us > budget {budget_us:.1} us (over by {:.1} us)", p999_us - budget_us)]
+    Jitter { p999_us: f64, budget_us: f64 },
+    #[error("deadline misses: {count} > allowed {allowed} (over by {})", count - allowed)]
+    DeadlineMisses { count: u64, allowed: u64 },
+    #[error("overruns: {count} > allowed {allowed} (over by {})", count - allowed)]
+    Overruns { count: u64, allowed: u64 },
+}
+
 /// The per-cycle samples of one real-time run (us), selected once for both `timing.json` and
 /// the histograms (`crate::timing_plots`): every FSW cycle for the release jitter, cycles
 /// that had a sensor frame for the compute time, frames whose command came back in time for
@@ -75,39 +88,31 @@ impl TimingReport {
     }
 
     /// The budgets that broke, each with by how much.
-    pub fn broken_budgets(&self, b: &TimingConfig) -> Vec<String> {
+    pub fn broken_budgets(&self, b: &TimingConfig) -> Vec<BrokenBudget> {
         let mut out = Vec::new();
         if self.fsw_compute_us.max > b.compute_budget_us {
-            out.push(format!(
-                "FSW compute time: max {:.1} us > budget {:.1} us (over by {:.1} us)",
-                self.fsw_compute_us.max,
-                b.compute_budget_us,
-                self.fsw_compute_us.max - b.compute_budget_us
-            ));
+            out.push(BrokenBudget::Compute {
+                max_us: self.fsw_compute_us.max,
+                budget_us: b.compute_budget_us,
+            });
         }
         if self.release_jitter_us.p999 > b.jitter_budget_us {
-            out.push(format!(
-                "release jitter: p99.9 {:.1} us > budget {:.1} us (over by {:.1} us)",
-                self.release_jitter_us.p999,
-                b.jitter_budget_us,
-                self.release_jitter_us.p999 - b.jitter_budget_us
-            ));
+            out.push(BrokenBudget::Jitter {
+                p999_us: self.release_jitter_us.p999,
+                budget_us: b.jitter_budget_us,
+            });
         }
         if self.deadline_misses > b.allowed_deadline_misses {
-            out.push(format!(
-                "deadline misses: {} > allowed {} (over by {})",
-                self.deadline_misses,
-                b.allowed_deadline_misses,
-                self.deadline_misses - b.allowed_deadline_misses
-            ));
+            out.push(BrokenBudget::DeadlineMisses {
+                count: self.deadline_misses,
+                allowed: b.allowed_deadline_misses,
+            });
         }
         if self.overruns > b.allowed_overruns {
-            out.push(format!(
-                "overruns: {} > allowed {} (over by {})",
-                self.overruns,
-                b.allowed_overruns,
-                self.overruns - b.allowed_overruns
-            ));
+            out.push(BrokenBudget::Overruns {
+                count: self.overruns,
+                allowed: b.allowed_overruns,
+            });
         }
         out
     }
@@ -131,5 +136,27 @@ impl TimingReport {
             "missed_releases": ctx["missed_releases"],
             "late_commands": ctx["late_commands"],
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BrokenBudget;
+
+    #[test]
+    fn a_broken_budget_says_by_how_much() {
+        let c = BrokenBudget::Compute {
+            max_us: 250.0,
+            budget_us: 200.0,
+        };
+        assert_eq!(
+            c.to_string(),
+            "FSW compute time: max 250.0 us > budget 200.0 us (over by 50.0 us)"
+        );
+        let d = BrokenBudget::DeadlineMisses {
+            count: 1,
+            allowed: 0,
+        };
+        assert_eq!(d.to_string(), "deadline misses: 1 > allowed 0 (over by 1)");
     }
 }

@@ -298,18 +298,6 @@ impl Default for Ros2Config {
 }
 
 impl Ros2Config {
-    /// The DDS domain of this run: the config's, else `ROS_DOMAIN_ID`, else 0.
-    pub fn resolved_domain_id(&self) -> u16 {
-        if self.domain_id >= 0 {
-            return self.domain_id as u16;
-        }
-        std::env::var("ROS_DOMAIN_ID")
-            .ok()
-            .and_then(|v| v.trim().parse::<u16>().ok())
-            .filter(|d| *d <= 232)
-            .unwrap_or(0)
-    }
-
     pub fn check(&self) -> Result<(), CheckError> {
         in_range(
             "ros2.domain_id",
