@@ -59,7 +59,9 @@ pub enum FlightTableError {
         #[source]
         source: std::io::Error,
     },
-    /// What [`FlightTableError::Parse`]-level problem the file `path` has.
+    /// A problem of the text of the file `path` (what [`FlightTable::parse`] found).
+    ///
+    /// [`FlightTable::parse`]: crate::output::flight_table::FlightTable::parse
     #[error("{}: {source}", path.display())]
     InFile {
         path: PathBuf,

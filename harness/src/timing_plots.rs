@@ -5,12 +5,12 @@
 //! The samples are the ones `timing.json` summarises ([`TimingSamples`], read once from the
 //! processes' timing records by [`crate::flight::timing::timing_samples`]).
 
-pub use crate::error::PlotError;
 use std::path::Path;
 
 use plotters::prelude::*;
 
 use crate::config::TimingConfig;
+pub use crate::error::PlotError;
 use crate::flight::percentiles::{percentiles, Percentiles};
 use crate::flight::timing::TimingSamples;
 use crate::output::chart_style::{draw_axes, draw_legend, line_swatch};

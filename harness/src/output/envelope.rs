@@ -5,13 +5,14 @@
 //! The bounds are the table's nominal +/- tolerance, unchanged; the seed's figures they come
 //! from are cited per row (seed section 3.2, Figs. 3.21-3.31, lines ~1300-1380).
 
-pub use crate::error::EnvelopeError;
-use crate::error::FlightTableError;
 use std::path::Path;
 
 use super::flight_table::FlightTable;
 use crate::record_csv::FSW_RECORD_STEM;
 use crate::table::Table;
+
+pub use crate::error::EnvelopeError;
+use crate::error::FlightTableError;
 
 /// One checked quantity of the envelope.
 #[derive(Debug, Clone, serde::Serialize)]

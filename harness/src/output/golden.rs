@@ -3,11 +3,11 @@
 //! than the tolerances of issue 5 anywhere in flight. Updating the golden is an explicit step
 //! (`ZULU_UPDATE_GOLDEN=1`, see `docs/flight_records.md`).
 
-use crate::error::FlightTableError;
-pub use crate::error::GoldenError;
 use std::fmt::Write as _;
 
 use super::flight_table::FlightTable;
+use crate::error::FlightTableError;
+pub use crate::error::GoldenError;
 
 /// Issue 5's tolerances.
 #[derive(Debug, Clone, Copy, serde::Serialize)]

@@ -15,12 +15,9 @@
 //! its bytes go into the mcap as they are; only its `stamp` and `seq` are decoded, for the
 //! log time and the sequence.
 
-pub use crate::error::McapError;
-use crate::error::MessagesError;
 use std::collections::BTreeMap;
 use std::io::BufWriter;
 use std::path::Path;
-use zulu_runtime::record_file::RecordError;
 
 use serde::Serialize;
 use zulu_bus::{BusMessage, Topic};
@@ -29,8 +26,10 @@ use zulu_msgs::{
     SensorFrame, Time,
 };
 
+pub use crate::error::McapError;
+use crate::error::MessagesError;
 use crate::record_csv::{FSW_RECORD_STEM, PLANT_TRUTH_STEM};
-use zulu_runtime::record_file::{decode_message, RecordFile};
+use zulu_runtime::record_file::{decode_message, RecordError, RecordFile};
 use zulu_runtime::record_types::GroundCommandRecord;
 
 /// The ros2msg dependency block every Zulu message needs (each has a `stamp`).

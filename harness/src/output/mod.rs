@@ -10,8 +10,9 @@ pub mod golden;
 pub mod mcap_record;
 pub mod plots;
 
-pub use crate::error::{McapError, OutputError};
 use std::path::Path;
+
+pub use crate::error::{McapError, OutputError};
 
 /// What [`write_run_outputs`] produced.
 #[derive(Debug, Clone, serde::Serialize)]

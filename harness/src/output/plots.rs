@@ -3,13 +3,13 @@
 //! labelled with units, so they can be laid beside the seed's. Colours follow the seed where
 //! its text names them (Fig. 3.21: gamma blue, alpha green, beta red).
 
-pub use crate::error::PlotError;
 use std::path::Path;
 
 use plotters::prelude::*;
 
 use super::chart_style::{draw_axes, draw_legend, line_swatch};
 use super::flight_table::FlightTable;
+pub use crate::error::PlotError;
 
 /// Standard gravity for weight = mass * g0 (ft/s^2; the seed's weights are in lb).
 const G0_FT_S2: f64 = 32.174;
