@@ -26,7 +26,7 @@ const MAX_PREFIX_LEN: usize = 48;
 /// Why a run prefix, or the iceoryx2 configuration made from it, was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum PrefixError {
-    /// Not 1 to [`MAX_PREFIX_LEN`] characters of `[A-Za-z0-9_-]`.
+    /// Not 1 to 48 characters of `[A-Za-z0-9_-]`.
     #[error(
         "iceoryx2 prefix '{prefix}' must be 1 to {MAX_PREFIX_LEN} characters of [A-Za-z0-9_-]"
     )]
