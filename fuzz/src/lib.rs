@@ -383,3 +383,79 @@ pub fn valid(kind: Kind) -> (Vec<u8>, Vec<u8>) {
         }),
     }
 }
+
+/// What the launcher's config parser made of one input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConfigVerdict {
+    /// A launch config `zulu fly` takes, and so does each process with the file it is given.
+    Accepted,
+    /// Refused with an error that names the file (or the `--set` argument) and stays short.
+    Refused,
+}
+
+/// The name a fuzzed config is parsed under (it only names the source in messages).
+pub const FUZZ_CONFIG_FILE: &str = "fuzz.toml";
+
+/// The longest error message a refused config may produce (bytes): every echo of the input
+/// is bounded (`zulu_runtime::config::bounded_echo`), so a 1 MB line or key cannot flood the
+/// terminal.
+pub const MAX_CONFIG_ERROR_BYTES: usize = 2_048;
+
+/// Fuzz entry: `data` as the text of a launch config (invalid UTF-8 replaced); its leading
+/// lines `#set KEY=VALUE` (TOML comments) are also given as `--set` arguments, so the
+/// override path is fuzzed with the file. Panics on what must not happen: an error that
+/// does not name its source or is unbounded, or an accepted config whose resolved form (what
+/// `config.toml` records) or whose per-process files the launcher writes are refused or read
+/// back differently.
+pub fn config_text(data: &[u8]) -> ConfigVerdict {
+    use std::path::Path;
+    use zulu_harness::config::{ProcessConfig, ZuluConfig};
+
+    let text = String::from_utf8_lossy(data);
+    let sets: Vec<String> = text
+        .lines()
+        .map_while(|l| l.strip_prefix("#set "))
+        .map(str::to_string)
+        .collect();
+    let file = Path::new(FUZZ_CONFIG_FILE);
+    let cfg = match ZuluConfig::parse(&text, file, &sets) {
+        Ok(cfg) => cfg,
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with(FUZZ_CONFIG_FILE) || msg.starts_with("--set "),
+                "an error that does not name its source: {msg}"
+            );
+            assert!(
+                msg.len() <= MAX_CONFIG_ERROR_BYTES,
+                "an error of {} bytes: {}",
+                msg.len(),
+                zulu_runtime::config::bounded_to(&msg, 400)
+            );
+            return ConfigVerdict::Refused;
+        }
+    };
+    // What the run records as flown reloads to itself.
+    let resolved = cfg.to_toml();
+    let again = ZuluConfig::parse(&resolved, file, &[])
+        .unwrap_or_else(|e| panic!("the resolved form of an accepted config is refused: {e}"));
+    assert_eq!(again.to_toml(), resolved, "the resolved config changed on reload");
+    // One validation per command: what the launcher accepts, each process accepts.
+    let fsw_toml = cfg.fsw_process().to_toml().expect("the FSW's file serialises");
+    ProcessConfig::<zulu_fsw::FswConfig>::parse(
+        &fsw_toml,
+        Path::new("fsw_config.toml"),
+        "fsw",
+        zulu_fsw::FswConfig::validate,
+    )
+    .unwrap_or_else(|e| panic!("the FSW refuses what the launcher accepted: {e}"));
+    let plant_toml = cfg.plant_process().to_toml().expect("the plant's file serialises");
+    ProcessConfig::<zulu_plant::PlantConfig>::parse(
+        &plant_toml,
+        Path::new("plant_config.toml"),
+        "plant",
+        zulu_plant::PlantConfig::validate,
+    )
+    .unwrap_or_else(|e| panic!("the plant refuses what the launcher accepted: {e}"));
+    ConfigVerdict::Accepted
+}

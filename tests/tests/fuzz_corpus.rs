@@ -12,7 +12,7 @@ mod harness;
 
 use std::path::{Path, PathBuf};
 
-use harness::{cdr_sample, shared_memory, valid, Kind, Tally, Verdict};
+use harness::{cdr_sample, config_text, shared_memory, valid, ConfigVerdict, Kind, Tally, Verdict};
 use zulu_bus::RejectCause;
 
 fn corpus_dir(target: &str) -> PathBuf {
@@ -61,6 +61,27 @@ fn the_cdr_sample_corpus_replays_and_reaches_every_verdict() {
         assert!(t.bus.of(cause) > 0, "{cause:?}: {t:?}");
     }
     assert!(t.value.get("non_finite").is_some_and(|n| *n > 0), "{t:?}");
+}
+
+/// The config corpus: every shipped launch config and its hostile variants (unknown, wrong
+/// and out-of-range keys, megabyte lines, keys and tables, `--set` overrides, bytes that are
+/// no UTF-8). Each gives a verdict without panicking: accepted and taken by both processes,
+/// or refused with a short error naming its source.
+#[test]
+fn the_config_corpus_replays_accepted_or_refused_with_a_short_named_error() {
+    let dir = corpus_dir("config_text");
+    let (mut accepted, mut refused) = (0, 0);
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    for entry in entries {
+        let path = entry.unwrap().path();
+        let data = std::fs::read(&path).unwrap();
+        match config_text(&data) {
+            ConfigVerdict::Accepted => accepted += 1,
+            ConfigVerdict::Refused => refused += 1,
+        }
+    }
+    assert!(accepted >= 6, "the shipped configs are accepted: {accepted}");
+    assert!(refused >= 20, "the hostile seeds are refused: {refused}");
 }
 
 /// Writes the seeds: per type, a valid message and its faults (flag bytes of 2 and 255, a

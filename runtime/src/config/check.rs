@@ -10,10 +10,11 @@ pub struct CheckError {
 }
 
 impl CheckError {
+    /// `value` is echoed bounded ([`super::bounded_echo`]): it may be user input (a path).
     pub fn new(key: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         Self {
             key: key.to_string(),
-            value: value.to_string(),
+            value: super::bounded_echo(&value.to_string()),
             allowed: allowed.to_string(),
         }
     }

@@ -66,6 +66,10 @@ pub enum ConfigError {
 /// value or key cannot flood the terminal.
 pub const MAX_ECHO_BYTES: usize = 120;
 
+/// The longest reason a key's error gives (bytes): a serde message quoting a value (an
+/// unknown variant, a wrong type) echoes it, bounded by this.
+pub const MAX_REASON_BYTES: usize = 600;
+
 /// `text` as an error message may echo it: whole up to [`MAX_ECHO_BYTES`], else its head,
 /// an ellipsis and its length (`aaaa... (1048576 bytes)`).
 pub fn bounded_echo(text: &str) -> String {
@@ -233,12 +237,31 @@ impl<S: Serialize> ProcessConfig<S> {
     }
 }
 
-/// Parses config text as one TOML table.
+/// Parses config text as one TOML table. A syntax error names the line and column and says
+/// what the parser expected, echoing at most [`MAX_ECHO_BYTES`] of the text: the toml
+/// crate's own message quotes the whole offending line, which may be megabytes long.
 pub fn parse_toml(text: &str, file: &Path) -> Result<toml::Table, ConfigError> {
     toml::from_str(text).map_err(|e| ConfigError::Syntax {
         file: file.to_path_buf(),
-        reason: e.to_string(),
+        reason: syntax_reason(text, &e),
     })
+}
+
+/// `line L, column C: <what the parser says>`, bounded (see [`parse_toml`]).
+fn syntax_reason(text: &str, e: &toml::de::Error) -> String {
+    let what = bounded_echo(e.message().trim());
+    let Some(span) = e.span() else {
+        return what;
+    };
+    let at = span.start.min(text.len());
+    let mut cut = at;
+    while !text.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    let before = &text[..cut];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {column}: {what}")
 }
 
 /// Refuses a table not named in `allowed`.
@@ -250,7 +273,7 @@ pub fn refuse_unknown_tables(
     match table.keys().find(|k| !allowed.contains(&k.as_str())) {
         Some(key) => Err(ConfigError::UnknownTable {
             file: file.to_path_buf(),
-            table: key.clone(),
+            table: bounded_echo(key),
             allowed: allowed.join(", "),
         }),
         None => Ok(()),
@@ -270,6 +293,7 @@ pub fn section<T: Serialize + DeserializeOwned + Default>(
     let Some(value) = value else {
         return Ok(T::default());
     };
+    // The key and the reason may quote the input (an unknown key, a string value): bounded.
     let key_err = |key: String, reason: String| ConfigError::Key {
         file: file.to_path_buf(),
         origin: if set_keys.contains(&key) {
@@ -277,8 +301,8 @@ pub fn section<T: Serialize + DeserializeOwned + Default>(
         } else {
             ""
         },
-        key,
-        reason,
+        key: bounded_echo(&key),
+        reason: bounded_to(&reason, MAX_REASON_BYTES),
     };
     let toml::Value::Table(table) = value else {
         return Err(key_err(
