@@ -10,12 +10,14 @@ pub struct CheckError {
 }
 
 impl CheckError {
-    /// `value` is echoed bounded ([`super::bounded_echo`]): it may be user input (a path).
+    /// `value` is echoed bounded ([`super::bounded_echo`]): it may be user input (a path);
+    /// so is `allowed`, which may carry a library's message quoting the value again (an
+    /// iceoryx2 prefix error names the prefix).
     pub fn new(key: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         Self {
             key: key.to_string(),
             value: super::bounded_echo(&value.to_string()),
-            allowed: allowed.to_string(),
+            allowed: super::bounded_to(allowed, super::MAX_REASON_BYTES),
         }
     }
 }
