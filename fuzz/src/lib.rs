@@ -439,9 +439,16 @@ pub fn config_text(data: &[u8]) -> ConfigVerdict {
     let resolved = cfg.to_toml();
     let again = ZuluConfig::parse(&resolved, file, &[])
         .unwrap_or_else(|e| panic!("the resolved form of an accepted config is refused: {e}"));
-    assert_eq!(again.to_toml(), resolved, "the resolved config changed on reload");
+    assert_eq!(
+        again.to_toml(),
+        resolved,
+        "the resolved config changed on reload"
+    );
     // One validation per command: what the launcher accepts, each process accepts.
-    let fsw_toml = cfg.fsw_process().to_toml().expect("the FSW's file serialises");
+    let fsw_toml = cfg
+        .fsw_process()
+        .to_toml()
+        .expect("the FSW's file serialises");
     ProcessConfig::<zulu_fsw::FswConfig>::parse(
         &fsw_toml,
         Path::new("fsw_config.toml"),
@@ -449,7 +456,10 @@ pub fn config_text(data: &[u8]) -> ConfigVerdict {
         zulu_fsw::FswConfig::validate,
     )
     .unwrap_or_else(|e| panic!("the FSW refuses what the launcher accepted: {e}"));
-    let plant_toml = cfg.plant_process().to_toml().expect("the plant's file serialises");
+    let plant_toml = cfg
+        .plant_process()
+        .to_toml()
+        .expect("the plant's file serialises");
     ProcessConfig::<zulu_plant::PlantConfig>::parse(
         &plant_toml,
         Path::new("plant_config.toml"),

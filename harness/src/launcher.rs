@@ -12,6 +12,7 @@ use crate::config::{ConfigError, FswSection, LaunchConfig, Mode, Section};
 use crate::error::{BinaryError, OutputError, PlotError};
 use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
 use crate::flight::merge::{MergeError, PairingProblem};
+use crate::flight::outcome::{classify, Outcome, OutcomeFacts};
 use crate::flight::timing::{timing_samples, BrokenBudget, TimingReport};
 use crate::record_csv::ConversionFailed;
 use crate::table::TableError;
@@ -189,10 +190,6 @@ pub enum Problem {
     NoFlightRecord(#[source] MergeError),
     #[error(transparent)]
     Pairing(#[from] PairingProblem),
-    #[error("the vehicle ended below ground (alt {alt_ft:.0} ft at t = {t_s:.2} s)")]
-    BelowGround { alt_ft: f64, t_s: f64 },
-    #[error("the FSW was in safe mode ({entries} peer-loss entries, {cycles} cycles in safe mode not commanded by the ground)")]
-    SafeMode { entries: u64, cycles: u64 },
     #[error("timing histograms: {0}")]
     TimingHistograms(#[source] PlotError),
     /// A `[timing]` budget the run broke, with the figures (`TimingReport::broken_budgets`).
@@ -202,6 +199,10 @@ pub enum Problem {
     NoTimingRecord(#[source] TableError),
     #[error("run outputs: {0}")]
     Outputs(#[source] OutputError),
+    /// summary.json, written before the outputs, could not be rewritten with the outcome
+    /// `aborted` after they failed.
+    #[error("cannot rewrite summary.json: {0}")]
+    SummaryRewrite(#[source] std::io::Error),
 }
 
 /// Where a failed flight got to (from its records and the processes' stats).
@@ -232,14 +233,14 @@ impl std::fmt::Display for FlightFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let (ending, problems) = (&self.ending, crate::error::join(&self.problems));
         match &self.reached {
-            None => write!(f, "zulu: flight failed ({ending}): {problems}")?,
+            None => write!(f, "zulu: aborted: flight failed ({ending}): {problems}")?,
             Some(r) => {
                 let records_end = r
                     .records_end_t_s
                     .map_or(String::new(), |t| format!("records end at t = {t:.2} s, "));
                 write!(
                     f,
-                    "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
+                    "zulu: aborted: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
                     r.t_s, r.alt_ft, r.phase
                 )?;
                 if let Some(l) = &self.losses {
@@ -253,13 +254,32 @@ impl std::fmt::Display for FlightFailure {
 
 impl std::error::Error for FlightFailure {}
 
-/// What a successful `zulu fly` produced.
+/// What a `zulu fly` that flew to a mission outcome produced (any but `aborted`: that one is
+/// a [`FlyError::Failed`]).
 #[derive(Debug, Clone)]
 pub struct FlyReport {
     pub out: PathBuf,
     pub wall_time_s: f64,
-    pub completed: bool,
+    /// The exit code is `outcome.exit_code()`.
+    pub outcome: Outcome,
+    /// What the outcome was decided from.
+    pub outcome_facts: OutcomeFacts,
     pub summary: serde_json::Value,
+}
+
+impl FlyReport {
+    /// Whether the flight reached orbit (summary.json's `completed`).
+    pub fn completed(&self) -> bool {
+        self.outcome == Outcome::Orbit
+    }
+}
+
+/// Sets summary.json's `outcome`, `exit_code` and `completed` (`completed` is kept for
+/// readers of older summaries: true exactly when the outcome is `orbit`).
+pub fn set_outcome(summary: &mut serde_json::Value, outcome: Outcome) {
+    summary["outcome"] = serde_json::json!(outcome);
+    summary["exit_code"] = serde_json::json!(outcome.exit_code());
+    summary["completed"] = serde_json::json!(outcome == Outcome::Orbit);
 }
 
 /// Where the `plant` and `fsw` executables are: next to the running `zulu`.
@@ -779,6 +799,8 @@ pub fn fly<F: FswSection, P: Section>(
         Err(e) => {
             problems.push(Problem::NoFlightRecord(e));
             let summary = serde_json::json!({
+                "outcome": Outcome::Aborted,
+                "exit_code": Outcome::Aborted.exit_code(),
                 "completed": false,
                 "end_reason": ending,
                 "error": crate::error::join(&problems),
@@ -807,23 +829,12 @@ pub fn fly<F: FswSection, P: Section>(
             .into_iter()
             .map(Problem::Pairing),
     );
-    // A vehicle that ended below ground has not flown: the plant stopped it there.
-    if facts.final_alt_ft < 0.0 {
-        problems.push(Problem::BelowGround {
-            alt_ft: facts.final_alt_ft,
-            t_s: facts.final_t_s,
-        });
-    }
-    // A safe mode the ground commanded (and held) is an order carried out, not a fault.
-    // Without the FSW's stats the run has failed already (above); the cycles still count.
+    // A vehicle below ground and an FSW in safe mode are mission outcomes (`classify`), not
+    // failures of the run. A safe mode the ground commanded (and held) is an order carried
+    // out: those cycles are not counted. Without the FSW's stats the run has failed already
+    // (above); the cycles still count.
     let safe_entries = fsw_stats.as_ref().map_or(0, |s| s.safe_mode_entries);
     let unordered_safe_cycles = facts.safe_mode_cycles - facts.ground_safe_mode_cycles;
-    if safe_entries > 0 || unordered_safe_cycles > 0 {
-        problems.push(Problem::SafeMode {
-            entries: safe_entries,
-            cycles: unordered_safe_cycles,
-        });
-    }
     let mut extra = serde_json::json!({
         "transport": cfg.run.transport,
         "mode": cfg.run.mode,
@@ -867,9 +878,17 @@ pub fn fly<F: FswSection, P: Section>(
             Err(e) => problems.push(Problem::NoTimingRecord(e)),
         }
     }
-    let completed = facts.insertion.is_some() && problems.is_empty();
+    let mut outcome_facts = OutcomeFacts {
+        failed: !problems.is_empty(),
+        final_alt_ft: facts.final_alt_ft,
+        unordered_safe_mode_cycles: unordered_safe_cycles,
+        peer_loss_entries: safe_entries,
+        cutoff_perigee_km: facts.insertion.as_ref().map(|i| i.orbit.perigee_km),
+        perigee_floor_km: cfg.run.orbit_perigee_floor_km,
+    };
+    let mut outcome = classify(&outcome_facts);
     let config_json = serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null);
-    let mut summary = summary_json(&facts, completed, config_json, &git_commit(), extra);
+    let mut summary = summary_json(&facts, outcome, config_json, &git_commit(), extra);
     summary["end_reason"] = serde_json::json!(ending);
     let (losses, rejections) = loss_counters(plant_stats.as_ref(), fsw_stats.as_ref(), &facts);
     summary["losses"] = losses;
@@ -886,6 +905,18 @@ pub fn fly<F: FswSection, P: Section>(
         Ok(_) if converted => crate::record_csv::remove_binary_records(&out),
         Ok(_) => {}
         Err(e) => problems.push(Problem::Outputs(e)),
+    }
+    // The outputs made after summary.json can still fail the run: its outcome says so.
+    if !problems.is_empty() && outcome != Outcome::Aborted {
+        outcome_facts.failed = true;
+        outcome = classify(&outcome_facts);
+        set_outcome(&mut summary, outcome);
+        if let Err(e) = std::fs::write(
+            out.join("summary.json"),
+            serde_json::to_string_pretty(&summary).unwrap_or_default(),
+        ) {
+            problems.push(Problem::SummaryRewrite(e));
+        }
     }
     if !problems.is_empty() {
         // The time the flight reached: the records' last row, or later where a process says
@@ -916,7 +947,8 @@ pub fn fly<F: FswSection, P: Section>(
     Ok(FlyReport {
         out,
         wall_time_s,
-        completed,
+        outcome,
+        outcome_facts,
         summary,
     })
 }

@@ -4,18 +4,26 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use zulu_harness::flight::outcome::{Outcome, OutcomeFacts};
 use zulu_harness::launcher::fly;
 
-/// Every exit status `zulu` gives (`main` below and `FlyError`; 2 also for clap's usage errors).
+/// Every exit status `zulu` gives (`main` below, `Outcome::exit_code` and `FlyError`; 2 also
+/// for clap's usage errors). A flight's outcome is summary.json's `outcome`.
 const EXIT_CODES: &str = "\
-Exit codes:
-  0  the flight ran to its end: orbit insertion, or run.duration_s reached without it
-     (summary.json `completed` says which); also --help and --version
-  1  the flight failed or could not start: plant or fsw failed or was killed, Ctrl-C, the FSW
-     in safe mode not ordered by the ground, a timing budget broken, a record, stats file or
-     output missing or unwritable (summary.json `error` and stderr name it)
+Exit codes (summary.json `outcome`; harness/README.md, \"Outcomes\"):
+  0  orbit: the FSW commanded cutoff and the perigee at cutoff is at or above
+     run.orbit_perigee_floor_km (default 150 km); also --help and --version
+  1  aborted: the flight failed or could not start: plant or fsw failed or was killed,
+     Ctrl-C or another stop signal, a timing budget broken, a record, stats file or output
+     missing, unwritable or not pairing up (stderr names it)
   2  the config was refused (unknown key, wrong type, out-of-range value, a params_dir or
-     vehicle_dir that does not load), or the command line is wrong";
+     vehicle_dir that does not load), or the command line is wrong
+  3  suborbital: cutoff commanded, the perigee at cutoff below run.orbit_perigee_floor_km
+  4  burnout_before_target: no cutoff: the last stage burned out, or run.duration_s ended
+     the flight first
+  5  loss_of_control: the FSW was in safe mode the ground did not command (it gave up
+     control: gimbals to the mount, RCS off)
+  6  ground_impact: the plant ended the flight below ground";
 
 #[derive(Parser)]
 #[command(
@@ -56,23 +64,6 @@ fn main() -> ExitCode {
             ) {
                 Ok(r) => {
                     let s = &r.summary;
-                    if r.completed {
-                        eprintln!(
-                            "zulu: orbit insertion at t = {:.2} s: perigee {:.1} km, apogee {:.1} km, inclination {:.2} deg",
-                            s["insertion_time_s"].as_f64().unwrap_or(f64::NAN),
-                            s["perigee_km"].as_f64().unwrap_or(f64::NAN),
-                            s["apogee_km"].as_f64().unwrap_or(f64::NAN),
-                            s["inclination_deg"].as_f64().unwrap_or(f64::NAN),
-                        );
-                    } else {
-                        eprintln!(
-                            "zulu: flight ended at t = {:.2} s without orbit insertion ({})",
-                            s["final_t_s"].as_f64().unwrap_or(f64::NAN),
-                            s["end_reason"]
-                                .as_str()
-                                .unwrap_or("end reason not recorded")
-                        );
-                    }
                     if let Some(l) = zulu_harness::launcher::losses_text(s) {
                         eprintln!("zulu: {l}");
                     }
@@ -87,7 +78,9 @@ fn main() -> ExitCode {
                         speed_text(s["run"]["real_time_factor"].as_f64().unwrap_or(0.0)),
                         r.out.display()
                     );
-                    ExitCode::SUCCESS
+                    // The final line: the outcome and its figures.
+                    eprintln!("zulu: {}", outcome_line(r.outcome, &r.outcome_facts, s));
+                    ExitCode::from(r.outcome.exit_code())
                 }
                 Err(e) if e.is_refusal() => {
                     eprintln!("zulu: config refused: {e}");
@@ -99,6 +92,55 @@ fn main() -> ExitCode {
                 }
             }
         }
+    }
+}
+
+/// The final line of a flight that reached an outcome, after `zulu: `: the outcome's name,
+/// then its figures from `f` and `summary` (absent ones as NaN: never a made-up number).
+fn outcome_line(outcome: Outcome, f: &OutcomeFacts, s: &serde_json::Value) -> String {
+    let num = |k: &str| s[k].as_f64().unwrap_or(f64::NAN);
+    let floor_km = f.perigee_floor_km;
+    let ending = s["end_reason"]
+        .as_str()
+        .unwrap_or("end reason not recorded");
+    // An escape trajectory has no apogee (null): said so rather than NaN.
+    let apogee = s["apogee_km"]
+        .as_f64()
+        .map_or("none (escape)".to_string(), |a| format!("{a:.1} km"));
+    match outcome {
+        Outcome::Orbit => format!(
+            "orbit: cutoff at t = {:.2} s: perigee {:.1} km (floor {floor_km:.1} km), apogee {apogee}, inclination {:.2} deg",
+            num("insertion_time_s"),
+            num("perigee_km"),
+            num("inclination_deg"),
+        ),
+        Outcome::Suborbital => format!(
+            "suborbital: cutoff at t = {:.2} s: perigee {:.1} km below the floor {floor_km:.1} km (run.orbit_perigee_floor_km), apogee {apogee}, inclination {:.2} deg",
+            num("insertion_time_s"),
+            num("perigee_km"),
+            num("inclination_deg"),
+        ),
+        Outcome::BurnoutBeforeTarget => format!(
+            "burnout_before_target: flight ended at t = {:.2} s (alt {:.0} ft, phase {}) without orbit insertion ({ending})",
+            num("final_t_s"),
+            num("final_alt_ft"),
+            s["final_phase"].as_str().unwrap_or("unknown"),
+        ),
+        Outcome::LossOfControl => format!(
+            "loss_of_control: the FSW was in safe mode not commanded by the ground for {} cycle(s) ({} peer-loss entries); flight ended at t = {:.2} s, alt {:.0} ft ({ending})",
+            f.unordered_safe_mode_cycles,
+            f.peer_loss_entries,
+            num("final_t_s"),
+            num("final_alt_ft"),
+        ),
+        Outcome::GroundImpact => format!(
+            "ground_impact: the vehicle ended below ground at t = {:.2} s (alt {:.0} ft, phase {}; {ending})",
+            num("final_t_s"),
+            num("final_alt_ft"),
+            s["final_phase"].as_str().unwrap_or("unknown"),
+        ),
+        // A failed run ends in FlyError::Failed, whose own line says why.
+        Outcome::Aborted => format!("aborted ({ending})"),
     }
 }
 

@@ -80,7 +80,10 @@ fn the_config_corpus_replays_accepted_or_refused_with_a_short_named_error() {
             ConfigVerdict::Refused => refused += 1,
         }
     }
-    assert!(accepted >= 6, "the shipped configs are accepted: {accepted}");
+    assert!(
+        accepted >= 6,
+        "the shipped configs are accepted: {accepted}"
+    );
     assert!(refused >= 20, "the hostile seeds are refused: {refused}");
 }
 

@@ -391,7 +391,7 @@ pub fn merge_flight_tables(
 /// `summary.json`: issue 5's keys plus the run's bookkeeping.
 pub fn summary_json(
     facts: &FlightFacts,
-    completed: bool,
+    outcome: super::outcome::Outcome,
     config: serde_json::Value,
     git_commit: &str,
     extra: serde_json::Value,
@@ -406,7 +406,10 @@ pub fn summary_json(
         _ => serde_json::Value::Null,
     };
     json!({
-        "completed": completed,
+        "outcome": outcome,
+        "exit_code": outcome.exit_code(),
+        // Kept for readers of older summaries: true exactly when the outcome is `orbit`.
+        "completed": outcome == super::outcome::Outcome::Orbit,
         "insertion_time_s": ins.map(|i| i.time_s),
         "insertion_alt_ft": ins.map(|i| i.alt_ft),
         "insertion_gamma_deg": ins.map(|i| i.gamma_deg),

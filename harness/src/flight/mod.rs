@@ -2,5 +2,6 @@
 
 pub mod merge;
 pub mod orbit;
+pub mod outcome;
 pub mod percentiles;
 pub mod timing;

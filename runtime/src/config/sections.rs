@@ -44,6 +44,10 @@ pub struct RunConfig {
     /// Simulated time flown after the FSW commands cutoff (orbit insertion) before the run
     /// stops (s); the insertion state is the one at cutoff.
     pub coast_after_insertion_s: f64,
+    /// The lowest perigee height (km above the equatorial radius) the state at cutoff may
+    /// have for the flight's outcome to be `orbit`; below it the outcome is `suborbital`.
+    /// Reporting only: the flight itself is the same whatever the floor.
+    pub orbit_perigee_floor_km: f64,
     /// Frames of silence after which a peer is declared lost.
     pub peer_timeout_frames: u32,
     /// Lockstep only: wall-clock time that counts as one missed frame when the peer is
@@ -71,6 +75,7 @@ impl Default for RunConfig {
             mode: Mode::Lockstep,
             duration_s: 330.0,
             coast_after_insertion_s: 2.0,
+            orbit_perigee_floor_km: 150.0,
             peer_timeout_frames: 3,
             lockstep_frame_timeout_ms: 500.0,
             lockstep_speedup_max: 0.0,
@@ -91,6 +96,15 @@ impl RunConfig {
             0.0,
             600.0,
             "s",
+        )?;
+        // From the ground (a perigee below 0 km is below the surface: suborbital whatever
+        // the floor) to beyond any low orbit this vehicle flies.
+        in_range(
+            "run.orbit_perigee_floor_km",
+            self.orbit_perigee_floor_km,
+            0.0,
+            2000.0,
+            "km",
         )?;
         in_range(
             "run.peer_timeout_frames",
