@@ -7,10 +7,15 @@ mod common;
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 
-use common::{config, fly, out_dir, stderr, summary};
+use common::{assert_outcome, assert_short_flight, config, fly, out_dir, stderr, summary};
+
+/// The last line of a run's stderr.
+fn final_line(err: &str) -> &str {
+    err.lines().last().unwrap_or("")
+}
 
 #[test]
-fn a_vehicle_below_ground_ends_the_flight_failed_and_named() {
+fn a_vehicle_below_ground_is_a_ground_impact_named() {
     let out = out_dir("endings", "below_ground");
     // Half thrust: stage 1 cannot hold the climb and the vehicle falls to the ground.
     let o = fly(
@@ -23,10 +28,15 @@ fn a_vehicle_below_ground_ends_the_flight_failed_and_named() {
         ],
     );
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("below ground"), "{err}");
+    assert_outcome(&o, &out, "ground_impact");
+    assert_eq!(o.status.code(), Some(6), "{err}");
+    let last = final_line(&err);
+    assert!(
+        last.starts_with("zulu: ground_impact: the vehicle ended below ground at t = "),
+        "{err}"
+    );
+    assert!(last.contains("below ground (alt -"), "{last}");
     let s = summary(&out);
-    assert_eq!(s["completed"], false);
     let why = s["end_reason"].as_str().unwrap();
     assert!(why.contains("below ground"), "{why}");
     assert!(!why.contains("run.duration_s"), "{why}");
@@ -41,9 +51,10 @@ fn a_flight_to_its_duration_says_so_and_lists_every_loss_counter() {
     let out = out_dir("endings", "duration");
     let o = fly(&config("nominal_iox2.toml"), &out, &["run.duration_s=4"]);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(0), "{err}");
+    // The duration ended the flight before any cutoff.
+    assert_short_flight(&o, &out);
     assert!(
-        err.contains("without orbit insertion (plant: duration 4.00 s reached)"),
+        final_line(&err).contains("without orbit insertion (plant: duration 4.00 s reached)"),
         "{err}"
     );
     let s = summary(&out);
@@ -119,6 +130,10 @@ fn a_stop_signal_is_named() {
         let status = child.wait().unwrap();
         assert_eq!(status.code(), Some(1), "{name}: {text}");
         assert!(
+            text.contains("zulu: aborted: flight failed"),
+            "{name}: {text}"
+        );
+        assert!(
             text.contains(&format!("interrupted by {name}")),
             "{name}: {text}"
         );
@@ -128,6 +143,9 @@ fn a_stop_signal_is_named() {
         let s = summary(&out);
         let why = s["end_reason"].as_str().unwrap();
         assert!(why.contains(name), "{name}: {why}");
+        assert_eq!(s["outcome"], "aborted", "{name}: {s}");
+        assert_eq!(s["exit_code"], 1, "{name}: {s}");
+        assert_eq!(s["completed"], false, "{name}: {s}");
         let _ = std::fs::remove_dir_all(&out);
     }
 }
@@ -158,11 +176,156 @@ fn a_set_value_with_a_newline_is_refused_naming_it() {
 fn a_one_frame_flight_draws_its_plots() {
     let out = out_dir("endings", "one_frame");
     let o = fly(&config("nominal_iox2.toml"), &out, &["run.duration_s=0.01"]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert_short_flight(&o, &out);
     let csv = std::fs::read_to_string(out.join("flight.csv")).unwrap();
     assert_eq!(csv.lines().count(), 2, "{csv}");
     for f in zulu_harness::output::plots::plot_files() {
         assert!(out.join("plots").join(f).is_file(), "{f}");
+    }
+}
+
+/// The nominal mission: cutoff with a perigee above the default 150 km floor, `orbit`, exit 0,
+/// the final line naming it with its perigee and apogee.
+#[test]
+fn the_nominal_flight_is_an_orbit_and_exits_0() {
+    let out = out_dir("endings", "orbit");
+    let o = fly(&config("nominal_iox2.toml"), &out, &[] as &[&str]);
+    let err = stderr(&o);
+    assert_outcome(&o, &out, "orbit");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let s = summary(&out);
+    let perigee_km = s["perigee_km"].as_f64().unwrap();
+    let apogee_km = s["apogee_km"].as_f64().unwrap();
+    assert!(perigee_km >= 150.0, "{s}");
+    assert_eq!(s["config"]["run"]["orbit_perigee_floor_km"], 150.0);
+    let last = final_line(&err);
+    assert!(last.starts_with("zulu: orbit: cutoff at t = "), "{err}");
+    assert!(
+        last.contains(&format!("perigee {perigee_km:.1} km (floor 150.0 km)"))
+            && last.contains(&format!("apogee {apogee_km:.1} km")),
+        "{last}"
+    );
+    let _ = std::fs::remove_dir_all(out);
+}
+
+/// The same flight with the floor above its perigee: the same cutoff, `suborbital`, exit 3;
+/// the flight itself is the same (the floor is reporting only).
+#[test]
+fn a_perigee_below_the_floor_is_suborbital_and_exits_3() {
+    let (nominal, high) = (
+        out_dir("endings", "floor_150"),
+        out_dir("endings", "floor_400"),
+    );
+    let o = fly(&config("nominal_iox2.toml"), &nominal, &[] as &[&str]);
+    assert_outcome(&o, &nominal, "orbit");
+    let o = fly(
+        &config("nominal_iox2.toml"),
+        &high,
+        &["run.orbit_perigee_floor_km=400"],
+    );
+    let err = stderr(&o);
+    assert_outcome(&o, &high, "suborbital");
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    let s = summary(&high);
+    let perigee_km = s["perigee_km"].as_f64().unwrap();
+    assert!(perigee_km < 400.0, "{s}");
+    let last = final_line(&err);
+    assert!(
+        last.starts_with("zulu: suborbital: cutoff at t = ")
+            && last.contains(&format!(
+                "perigee {perigee_km:.1} km below the floor 400.0 km"
+            ))
+            && last.contains("apogee "),
+        "{err}"
+    );
+    assert!(
+        std::fs::read(nominal.join("flight.csv")).unwrap()
+            == std::fs::read(high.join("flight.csv")).unwrap(),
+        "the floor changed the flight"
+    );
+    // Out of range: refused, exit 2, naming the key and what is allowed.
+    let o = fly(
+        &config("nominal_iox2.toml"),
+        &high,
+        &["run.orbit_perigee_floor_km=-1"],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("run.orbit_perigee_floor_km") && err.contains("0 ..= 2000 km"),
+        "{err}"
+    );
+    for d in [nominal, high] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// 20 s of flight: stage 1 still burning, no cutoff: `burnout_before_target`, exit 4.
+#[test]
+fn a_flight_ended_before_cutoff_is_burnout_before_target_and_exits_4() {
+    let out = out_dir("endings", "burnout");
+    let o = fly(&config("nominal_iox2.toml"), &out, &["run.duration_s=20"]);
+    let err = stderr(&o);
+    assert_outcome(&o, &out, "burnout_before_target");
+    assert_eq!(o.status.code(), Some(4), "{err}");
+    let s = summary(&out);
+    assert!(s["insertion_time_s"].is_null(), "{s}");
+    assert!(s["perigee_km"].is_null(), "{s}");
+    let last = final_line(&err);
+    assert!(
+        last.starts_with("zulu: burnout_before_target: flight ended at t = 19.99 s")
+            && last.contains("(plant: duration 20.00 s reached)"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(out);
+}
+
+/// An altitude limit the climb exceeds makes the FSW reject every frame above it: after
+/// `max_bad_cycles` it enters safe mode (gimbals to the mount, RCS off), not ordered by the
+/// ground, and the vehicle flies uncontrolled: `loss_of_control`, exit 5.
+#[test]
+fn an_fsw_in_safe_mode_not_ordered_by_the_ground_is_loss_of_control_and_exits_5() {
+    let out = out_dir("endings", "loss_of_control");
+    let o = fly(
+        &config("nominal_iox2.toml"),
+        &out,
+        &["fsw.limits.alt_max_ft=30000", "run.duration_s=60"],
+    );
+    let err = stderr(&o);
+    assert_outcome(&o, &out, "loss_of_control");
+    assert_eq!(o.status.code(), Some(5), "{err}");
+    let s = summary(&out);
+    assert!(s["fsw_safe_mode_cycles"].as_u64().unwrap() > 0, "{s}");
+    assert_eq!(s["fsw_ground_safe_mode_cycles"], 0, "{s}");
+    assert!(
+        final_line(&err).starts_with("zulu: loss_of_control: the FSW was in safe mode"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(out);
+}
+
+/// `zulu --help` lists every exit code with its outcome.
+#[test]
+fn help_lists_every_exit_code() {
+    let o = std::process::Command::new(common::zulu())
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for (code, what) in [
+        (0, "orbit"),
+        (1, "aborted"),
+        (2, "the config was refused"),
+        (3, "suborbital"),
+        (4, "burnout_before_target"),
+        (5, "loss_of_control"),
+        (6, "ground_impact"),
+    ] {
+        assert!(
+            help.lines()
+                .any(|l| l.trim_start().starts_with(&format!("{code}  {what}"))),
+            "exit {code} ({what}) not in:\n{help}"
+        );
     }
 }

@@ -76,3 +76,38 @@ pub fn summary(out: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     serde_json::from_str(&text).expect("summary.json is JSON")
 }
+
+/// The exit code `zulu fly` documents for each outcome (`zulu --help`, harness/README.md
+/// "Outcomes"), written out here rather than taken from the harness: a changed code fails.
+pub fn outcome_code(outcome: &str) -> i32 {
+    match outcome {
+        "orbit" => 0,
+        "aborted" => 1,
+        "suborbital" => 3,
+        "burnout_before_target" => 4,
+        "loss_of_control" => 5,
+        "ground_impact" => 6,
+        other => panic!("no outcome `{other}`"),
+    }
+}
+
+/// Asserts that the run `o` into `out` ended with `outcome`: its exit code, summary.json's
+/// `outcome` and `exit_code`, and `completed` (true only for `orbit`). Its stderr on failure.
+pub fn assert_outcome(o: &Output, out: &Path, outcome: &str) {
+    let err = stderr(o);
+    assert_eq!(
+        o.status.code(),
+        Some(outcome_code(outcome)),
+        "exit code for {outcome}: {err}"
+    );
+    let s = summary(out);
+    assert_eq!(s["outcome"], outcome, "{err}");
+    assert_eq!(s["exit_code"], outcome_code(outcome), "{err}");
+    assert_eq!(s["completed"], outcome == "orbit", "{err}");
+}
+
+/// A flight `run.duration_s` ends before the FSW commands cutoff: `burnout_before_target`
+/// (exit 4), the outcome of every short test flight.
+pub fn assert_short_flight(o: &Output, out: &Path) {
+    assert_outcome(o, out, "burnout_before_target");
+}
