@@ -233,14 +233,14 @@ impl std::fmt::Display for FlightFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let (ending, problems) = (&self.ending, crate::error::join(&self.problems));
         match &self.reached {
-            None => write!(f, "zulu: aborted: flight failed ({ending}): {problems}")?,
+            None => write!(f, "zulu: flight failed ({ending}): {problems}")?,
             Some(r) => {
                 let records_end = r
                     .records_end_t_s
                     .map_or(String::new(), |t| format!("records end at t = {t:.2} s, "));
                 write!(
                     f,
-                    "zulu: aborted: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
+                    "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
                     r.t_s, r.alt_ft, r.phase
                 )?;
                 if let Some(l) = &self.losses {
@@ -248,7 +248,8 @@ impl std::fmt::Display for FlightFailure {
                 }
             }
         }
-        write!(f, ". Outputs in {}", self.out.display())
+        // The outcome named, as every run's final line does (summary.json `outcome`).
+        write!(f, "; outcome aborted. Outputs in {}", self.out.display())
     }
 }
 

@@ -43,6 +43,23 @@ def zulu_bin() -> str:
         ["--release", "-p", "zulu", "-p", "zulu_fsw_app", "-p", "zulu_plant_app"], "zulu")
 
 
+# `zulu fly`'s exit code per outcome (`zulu --help`, harness/README.md "Outcomes"), written out
+# here rather than read from the launcher: a changed code fails the tests.
+OUTCOME_CODES = {"orbit": 0, "aborted": 1, "suborbital": 3, "burnout_before_target": 4,
+                 "loss_of_control": 5, "ground_impact": 6}
+# A flight `run.duration_s` ends before the FSW commands cutoff.
+SHORT_FLIGHT = "burnout_before_target"
+
+
+def check_outcome(returncode: int, out, outcome: str, log: str):
+    """Asserts a `zulu fly` into `out` ended with `outcome`: its exit code and summary.json's."""
+    assert returncode == OUTCOME_CODES[outcome], \
+        f"exit {returncode}, expected {OUTCOME_CODES[outcome]} ({outcome}):\n{log[-3000:]}"
+    summary = json.loads((Path(out) / "summary.json").read_text())
+    assert summary["outcome"] == outcome, f"{summary['outcome']}:\n{log[-3000:]}"
+    assert summary["completed"] == (outcome == "orbit"), log[-3000:]
+
+
 def zulu_fly(zulu: str, config: str, out, sets: list[str]) -> list[str]:
     """The command line of `zulu fly launch_configs/<config> --out <out> --set <each of sets>`."""
     return [zulu, "fly", str(REPO / "launch_configs" / config), "--out", str(out),

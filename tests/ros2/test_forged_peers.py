@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, zulu_fly
+from conftest import REPO, SHORT_FLIGHT, check_outcome, zulu_fly
 from test_ros2_flight import FLIGHT_TIMEOUT_S, domain_for
 
 DURATION_S = 30.0
@@ -46,7 +46,7 @@ def run(cmd, **kw):
 def untouched(zulu_bin, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("untouched")
     r = run(zulu_fly(zulu_bin, "nominal_iox2.toml", out, [f"run.duration_s={DURATION_S}"]))
-    assert r.returncode == 0, r.stdout[-3000:]
+    check_outcome(r.returncode, out, SHORT_FLIGHT, r.stdout)
     return out
 
 
@@ -61,7 +61,7 @@ def forged_flight(zulu_bin, out: Path, config: str, sets: list[str], forger_args
         if flight.poll() is None:
             flight.kill()
     assert forger.returncode == 0, forger.stdout[-3000:]
-    assert flight.returncode == 0, log[-3000:]
+    check_outcome(flight.returncode, out, SHORT_FLIGHT, log)
     sent = json.loads(forger.stdout.strip().splitlines()[-1])
     assert all(sent[k] > 0 for k in FORGED_TOPICS), \
         f"the forger sent too little, the flight was over before it could: {sent}"

@@ -39,7 +39,7 @@ from pathlib import Path
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from conftest import REPO, zulu_fly
+from conftest import REPO, SHORT_FLIGHT, check_outcome, zulu_fly
 
 sys.path.insert(0, str(REPO / "tests" / "python"))
 import read_mcap  # noqa: E402  (tests/python: the third-party mcap reader's checks)
@@ -98,7 +98,7 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
     if not ground_station:
         run = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              text=True, timeout=FLIGHT_TIMEOUT_S)
-        assert run.returncode == 0, f"{config} failed:\n{run.stdout[-3000:]}"
+        check_outcome(run.returncode, out, SHORT_FLIGHT, run.stdout)
         return {"log": run.stdout}
 
     import rclpy
@@ -205,7 +205,8 @@ def fly(zulu, config, out, domain, sets, ground_station=True):
         node.destroy_node()
         rclpy.shutdown(context=context)
     run = subprocess.CompletedProcess(cmd, returncode, "".join(lines))
-    assert run.returncode == 0, f"{config} failed:\n{run.stdout[-3000:]}"
+    # The ground's safe mode, held and released, is an order carried out: no loss of control.
+    check_outcome(run.returncode, out, SHORT_FLIGHT, run.stdout)
     assert len(seen["published"]) == sum(len(b) for _, b in script()), \
         f"not every scripted command was published: {seen['published']}; heard {heard}, " \
         f"{seen['telemetry']} telemetry samples\n{run.stdout[-2000:]}"

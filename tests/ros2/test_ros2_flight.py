@@ -40,7 +40,7 @@ from pathlib import Path
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from conftest import REPO, own_domain_id, zulu_fly
+from conftest import REPO, SHORT_FLIGHT, check_outcome, own_domain_id, zulu_fly
 
 PHASES = ["pre_release", "drift", "stage1", "stage2", "stage3", "coast", "safe"]
 BUS_TOPICS = {  # control traffic: on ROS 2 only when the bus itself is ROS 2
@@ -103,7 +103,7 @@ class Watched:
     time) and samples the graph; optionally with an intruder on the bus topics."""
 
     def __init__(self, zulu, config, sets, out: Path, domain: int, topics: dict, intruder: bool,
-                 monitor_wait_s: float = 15.0):
+                 monitor_wait_s: float = 15.0, outcome: str = "orbit"):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -185,7 +185,7 @@ class Watched:
             executor.shutdown()
             node.destroy_node()
             rclpy.shutdown(context=context)
-        assert self.flight.returncode == 0, f"{config} failed:\n{self.flight.stdout[-3000:]}"
+        check_outcome(self.flight.returncode, out, outcome, f"{config}:\n{self.flight.stdout}")
         for line in self.flight.stdout.splitlines():
             if "ROS 2 side" in line or "warning" in line:
                 print(line)
@@ -347,7 +347,7 @@ def realtime_watched(zulu, tmp_path_factory) -> Watched:
             w = Watched(zulu, "realtime_iox2.toml",
                         ["ros2.monitor=true", f"run.duration_s={REALTIME_S}", *LOOSE_TIMING],
                         out, domain_for(15 + 4 * attempt), MONITOR_TOPICS, intruder=False,
-                        monitor_wait_s=REALTIME_MONITOR_WAIT_S)
+                        monitor_wait_s=REALTIME_MONITOR_WAIT_S, outcome=SHORT_FLIGHT)
         except AssertionError as e:
             failures.append(str(e).splitlines()[-1][:300])
             continue

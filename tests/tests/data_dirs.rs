@@ -143,7 +143,13 @@ fn short_flight(d: &Path, name: &str, sets: &[String]) -> Vec<u8> {
     let mut all = vec!["run.duration_s=12".to_string()];
     all.extend_from_slice(sets);
     let o = fly(&config("nominal_iox2.toml"), &out, &all);
-    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    assert_eq!(
+        o.status.code(),
+        Some(common::outcome_code("burnout_before_target")),
+        "{name}: {}",
+        stderr(&o)
+    );
+    common::assert_short_flight(&o, &out);
     std::fs::read(out.join("flight.csv")).unwrap()
 }
 

@@ -130,7 +130,8 @@ fn a_stop_signal_is_named() {
         let status = child.wait().unwrap();
         assert_eq!(status.code(), Some(1), "{name}: {text}");
         assert!(
-            text.contains("zulu: aborted: flight failed"),
+            text.contains("zulu: flight failed at t = ")
+                && text.contains("; outcome aborted. Outputs in "),
             "{name}: {text}"
         );
         assert!(

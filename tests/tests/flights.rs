@@ -44,9 +44,9 @@ fn check_flight_csv(out: &Path, duration_s: f64) {
 fn lockstep_flight_is_deterministic_byte_for_byte() {
     let (a, b) = (out_dir("det_a"), out_dir("det_b"));
     let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=12"]);
-    assert!(oa.status.success(), "{}", stderr(&oa));
+    common::assert_short_flight(&oa, &a);
     let ob = fly("nominal_iox2.toml", &b, &["run.duration_s=12"]);
-    assert!(ob.status.success(), "{}", stderr(&ob));
+    common::assert_short_flight(&ob, &b);
     check_flight_csv(&a, 12.0);
     assert_same_flight_csv(
         &a,
@@ -86,7 +86,7 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
         "run.peer_timeout_frames=2",
     ];
     let o = fly("nominal_iox2.toml", &calm, &watchdog);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &calm);
     let stall = ["timing.inject_stall_at_s=5", "timing.inject_stall_ms=1000"];
     let o = fly(
         "nominal_iox2.toml",
@@ -94,7 +94,7 @@ fn a_lockstep_fsw_stalled_past_the_watchdog_flies_the_same_flight() {
         &[&watchdog[..], &stall[..]].concat(),
     );
     let err = stderr(&o);
-    assert!(o.status.success(), "{err}");
+    common::assert_short_flight(&o, &stalled);
     let stats = |who: &str| -> serde_json::Value {
         let text = std::fs::read_to_string(stalled.join(format!("{who}_stats.json"))).unwrap();
         serde_json::from_str(&text).unwrap()
@@ -133,7 +133,7 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
     // LockstepPace::CATCH_UP_NS, the schedule restarts instead of bursting.
     let (unpaced, paced) = (out_dir("pace_unpaced"), out_dir("pace_paced"));
     let o = fly("nominal_iox2.toml", &unpaced, &["run.duration_s=8"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &unpaced);
     let started = Instant::now();
     let o = fly(
         "nominal_iox2.toml",
@@ -146,8 +146,7 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
         ],
     );
     let wall = started.elapsed();
-    let err = stderr(&o);
-    assert!(o.status.success(), "{err}");
+    common::assert_short_flight(&o, &paced);
     // 800 frames, each released at least 2.5 ms after the one before: a lower bound that
     // holds however loaded the machine is (pacing only ever waits).
     assert!(
@@ -173,7 +172,7 @@ fn a_paced_lockstep_flight_is_the_unpaced_flight_at_its_capped_speed() {
         &["run.lockstep_speedup_max=0.02"],
     );
     let err = stderr(&o);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
         err.contains("run.lockstep_speedup_max") && err.contains("lockstep_frame_timeout_ms"),
         "{err}"
@@ -196,7 +195,7 @@ fn lockstep_processes_run_at_the_configured_nice_value() {
     ] {
         let d = out_dir("nice");
         let o = fly("nominal_iox2.toml", &d, &["run.duration_s=0.5", set]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        common::assert_short_flight(&o, &d);
         let refused = stderr(&o).contains("not permitted");
         let s = summary(&d);
         for who in ["plant", "fsw"] {
@@ -236,9 +235,9 @@ fn parallel_runs_do_not_interfere() {
                 .unwrap()
         })
         .collect();
-    for c in children {
+    for (c, d) in children.into_iter().zip(&dirs) {
         let o = c.wait_with_output().unwrap();
-        assert!(o.status.success(), "{}", stderr(&o));
+        common::assert_short_flight(&o, &d);
     }
     let first = std::fs::read(dirs[0].join("flight.csv")).unwrap();
     for d in &dirs {
@@ -350,7 +349,7 @@ fn killing_the_plant_puts_the_fsw_in_safe_mode_and_the_flight_fails_loudly() {
 fn iceoryx2_and_ros2_lockstep_flights_are_identical() {
     let (a, b) = (out_dir("x_iox2"), out_dir("x_ros2"));
     let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=6"]);
-    assert!(oa.status.success(), "{}", stderr(&oa));
+    common::assert_short_flight(&oa, &a);
     // A domain of its own, so parallel ROS 2 tests never cross-deliver.
     let domain = format!("ros2.domain_id={}", 100 + std::process::id() % 100);
     let ob = fly(
@@ -364,7 +363,7 @@ fn iceoryx2_and_ros2_lockstep_flights_are_identical() {
         ],
     );
     let err = stderr(&ob);
-    assert!(ob.status.success(), "{err}");
+    common::assert_short_flight(&ob, &b);
     assert_eq!(summary(&b)["run"]["transport"], "ros2");
     // On the ROS 2 bus the ROS 2 side (on the bus node) publishes telemetry and truth at
     // their rates and the mirrors; the heartbeats stay the loop's (control traffic), so the
@@ -510,7 +509,7 @@ fn side_line<'a>(err: &'a str, who: &str) -> &'a str {
 fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
     let (a, b) = (out_dir("mon_off"), out_dir("mon_on"));
     let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=4"]);
-    assert!(oa.status.success(), "{}", stderr(&oa));
+    common::assert_short_flight(&oa, &a);
     let domain = format!("ros2.domain_id={}", 10 + std::process::id() % 80);
     let ob = fly(
         "nominal_iox2.toml",
@@ -526,7 +525,7 @@ fn the_ros2_monitor_publishes_at_its_rates_and_changes_nothing() {
         ],
     );
     let err = stderr(&ob);
-    assert!(ob.status.success(), "{err}");
+    common::assert_short_flight(&ob, &b);
     // 400 frames of 10 ms: each rate's count of sim-time periods, exactly (decimation is by
     // sim time); heartbeats every 10 frames plus the start and finish ones.
     let fsw = side_line(&err, "fsw");
@@ -735,7 +734,7 @@ const FORGED_FLIGHT_SETS: [&str; 2] = ["run.duration_s=30", "run.lockstep_speedu
 fn forged_samples_from_another_process_change_nothing_over_iceoryx2() {
     let (calm, forged) = (out_dir("forged_calm_iox2"), out_dir("forged_iox2"));
     let o = fly("nominal_iox2.toml", &calm, &["run.duration_s=30"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &calm);
     let prefix = zulu_bus::iox2::RunPrefix::unique();
     let mut sets: Vec<String> = FORGED_FLIGHT_SETS.iter().map(|s| s.to_string()).collect();
     sets.push(format!("run.prefix={}", prefix.as_str()));
@@ -764,7 +763,7 @@ fn forged_samples_from_another_process_change_nothing_over_iceoryx2() {
     });
     drop((watch, plant_node, fsw_node));
     prefix.remove_files();
-    assert!(o.status.success(), "{err}");
+    common::assert_short_flight(&o, &forged);
     let sent = sent.expect("the flight never reached frame 200");
     assert_same_flight_csv(&calm, &forged, "the forged samples changed the flight");
     assert_foreign_counted(&forged, sent);
@@ -790,7 +789,7 @@ fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
     use zulu_bus::ros2::{Ros2Config, Ros2Node};
     let (calm, forged) = (out_dir("forged_calm_ros2"), out_dir("forged_ros2"));
     let o = fly("nominal_iox2.toml", &calm, &["run.duration_s=30"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &calm);
     // A domain of its own (the other ROS 2 flights here use 100..=199).
     let domain = 202 + (std::process::id() % 8) as u16;
     let mut sets: Vec<String> = FORGED_FLIGHT_SETS.iter().map(|s| s.to_string()).collect();
@@ -815,7 +814,7 @@ fn forged_samples_from_nodes_named_like_the_peers_change_nothing_over_ros2() {
     );
     let o = flight.join().unwrap();
     let err = stderr(&o);
-    assert!(o.status.success(), "{err}");
+    common::assert_short_flight(&o, &forged);
     let (sent, endpoints) = forging.expect("the flight never reached frame 200");
     drop((endpoints, watch, plant_node, fsw_node));
     assert_same_flight_csv(&calm, &forged, "the forged samples changed the flight");
@@ -846,7 +845,7 @@ fn a_ros2_flight_over_dds_security_is_the_same_flight() {
         String::from_utf8_lossy(&made.stderr)
     );
     let oa = fly("nominal_iox2.toml", &a, &["run.duration_s=6"]);
-    assert!(oa.status.success(), "{}", stderr(&oa));
+    common::assert_short_flight(&oa, &a);
     let domain = format!("ros2.domain_id={}", 100 + std::process::id() % 100);
     let keystore = format!("ros2.keystore={}", ks.display());
     let ob = fly(
@@ -854,8 +853,7 @@ fn a_ros2_flight_over_dds_security_is_the_same_flight() {
         &b,
         &["run.duration_s=6", &domain, &keystore],
     );
-    let err = stderr(&ob);
-    assert!(ob.status.success(), "{err}");
+    common::assert_short_flight(&ob, &b);
     assert_same_flight_csv(
         &a,
         &b,

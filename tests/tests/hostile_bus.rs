@@ -102,7 +102,7 @@ fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_refused_counted_and_ch
     let (calm, hit) = (out_dir("iox2_calm"), out_dir("iox2_hit"));
     let duration = "run.duration_s=12".to_string();
     let o = common::fly(&config("nominal_iox2.toml"), &calm, &[&duration]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &calm);
 
     let prefix = RunPrefix::unique();
     // Paced, so the flight is still on when the injection is delivered (the same flight bit
@@ -165,7 +165,7 @@ fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_refused_counted_and_ch
         // The publishers stay until the flight is over (their samples are read while they
         // are connected).
         let o = finish(child);
-        assert!(o.status.success(), "{}", stderr(&o));
+        common::assert_short_flight(&o, &hit);
         assert!(
             stderr(&o).contains("the bus refused 5 malformed sample(s)"),
             "{}",
@@ -231,7 +231,7 @@ fn malformed_ros2_samples_are_refused_counted_and_the_flight_goes_on() {
     let (calm, hit) = (out_dir("ros2_calm"), out_dir("ros2_hit"));
     let duration = "run.duration_s=12".to_string();
     let o = common::fly(&config("nominal_iox2.toml"), &calm, &[&duration]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    common::assert_short_flight(&o, &calm);
 
     // A domain of its own (192..=209: below the pytest suite's, apart from flights.rs').
     let domain = 192 + (std::process::id() % 18) as u16;
@@ -295,7 +295,7 @@ fn malformed_ros2_samples_are_refused_counted_and_the_flight_goes_on() {
     }
     let o = finish(child);
     let err = stderr(&o);
-    assert!(o.status.success(), "{err}");
+    common::assert_short_flight(&o, &hit);
     drop((ground, frames, commands));
 
     let (fsw, plant) = (stats(&hit, "fsw"), stats(&hit, "plant"));

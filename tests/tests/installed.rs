@@ -161,6 +161,7 @@ fn installed_binaries_fly_to_orbit_away_from_the_clone() {
     assert!(o.status.success(), "installed zulu fly: {}", text(&o));
     let summary = common::summary(&out);
     assert_eq!(summary["completed"], true, "{summary:#}");
+    assert_eq!(summary["outcome"], "orbit", "{summary:#}");
     assert!(
         summary["perigee_km"].as_f64().is_some_and(|p| p > 100.0),
         "{summary:#}"

@@ -36,7 +36,7 @@ fn python_mcap_ros2_decodes_every_message_of_a_run() {
         &dir,
         &["run.duration_s=20"],
     );
-    assert!(out.status.success(), "{}", common::stderr(&out));
+    common::assert_short_flight(&out, &dir);
 
     let venv = Command::new(root.join("python/setup_venv.sh"))
         .output()

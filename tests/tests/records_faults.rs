@@ -340,7 +340,12 @@ fn children_die_with_a_killed_launcher_and_the_next_run_cleans_up() {
     let next = out_dir("kill_zulu_next");
     let mut g = Flight::start("nominal_iox2.toml", &next, &["run.duration_s=1"]);
     let st = g.wait(Duration::from_secs(60));
-    assert!(st.success(), "{}", g.text);
+    assert_eq!(
+        st.code(),
+        Some(common::outcome_code("burnout_before_target")),
+        "1 s of flight, no cutoff: {}",
+        g.text
+    );
     assert!(
         leftovers(&prefix_of_run).is_empty(),
         "the next run left the dead run's {:?}",
@@ -393,7 +398,12 @@ fn the_shared_memory_of_a_run_killed_outright_is_removed_by_the_next_run() {
     let next = out_dir("kill_all_next");
     let mut g = Flight::start("nominal_iox2.toml", &next, &["run.duration_s=1"]);
     let st = g.wait(Duration::from_secs(60));
-    assert!(st.success(), "{}", g.text);
+    assert_eq!(
+        st.code(),
+        Some(common::outcome_code("burnout_before_target")),
+        "1 s of flight, no cutoff: {}",
+        g.text
+    );
     assert!(
         g.text.contains("removed the iceoryx2 files of"),
         "{}",
@@ -480,7 +490,12 @@ fn a_second_run_into_a_busy_out_or_prefix_is_refused_at_once() {
     // Free again: both at once succeed now.
     let mut g = Flight::start("nominal_iox2.toml", &a, &["run.duration_s=1", &prefix_set]);
     let st = g.wait(Duration::from_secs(60));
-    assert!(st.success(), "{}", g.text);
+    assert_eq!(
+        st.code(),
+        Some(common::outcome_code("burnout_before_target")),
+        "1 s of flight, no cutoff: {}",
+        g.text
+    );
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
     }

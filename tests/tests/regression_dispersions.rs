@@ -53,6 +53,7 @@ fn assert_orbit(run: &Run) {
     let s = &run.summary;
     let num = |k: &str| s[k].as_f64().unwrap_or(f64::NAN);
     assert_eq!(s["completed"], true, "{}: {s}", run.dir.display());
+    assert_eq!(s["outcome"], "orbit", "{}: {s}", run.dir.display());
     assert!(
         num("perigee_km") >= 150.0,
         "perigee {} km",

@@ -136,6 +136,7 @@ mod envelope {
 fn nominal_run_completes_without_rejections() {
     let s = &nominal().summary;
     assert_eq!(s["completed"], true, "{s}");
+    assert_eq!(s["outcome"], "orbit", "{s}");
     assert_eq!(s["rejected_frames"], 0, "{s}");
     assert_eq!(s["fsw_safe_mode_cycles"], 0, "{s}");
 }

@@ -59,8 +59,10 @@ fn fly_stalled(duration_s: f64, stall_at_s: f64, out: &Path) -> String {
         ],
     );
     let err = stderr(&o);
-    assert!(
-        !o.status.success(),
+    // A broken budget fails the run (aborted, exit 1), not only a short flight's exit 4.
+    assert_eq!(
+        o.status.code(),
+        Some(1),
         "a 15 ms stall passed the budgets: {err}"
     );
     err
@@ -296,7 +298,7 @@ fn a_20_s_realtime_iceoryx2_flight_has_no_deadline_miss_and_meets_the_default_bu
     let _cores = CORES.lock().unwrap_or_else(|e| e.into_inner());
     let out = out_dir("nominal");
     let o = fly_realtime(&out, &[]);
-    assert!(o.status.success(), "zulu fly failed: {}", stderr(&o));
+    common::assert_short_flight(&o, &out);
     let t = timing_json(&out);
 
     // Issue 6's fields, all of them, and the histograms.
