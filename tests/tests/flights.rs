@@ -237,7 +237,7 @@ fn parallel_runs_do_not_interfere() {
         .collect();
     for (c, d) in children.into_iter().zip(&dirs) {
         let o = c.wait_with_output().unwrap();
-        common::assert_short_flight(&o, &d);
+        common::assert_short_flight(&o, d);
     }
     let first = std::fs::read(dirs[0].join("flight.csv")).unwrap();
     for d in &dirs {
