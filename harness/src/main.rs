@@ -158,6 +158,41 @@ fn speed_text(factor: f64) -> String {
 #[cfg(test)]
 mod tests {
     #[test]
+    fn every_outcome_line_starts_with_its_name_and_gives_its_figures() {
+        use zulu_harness::flight::outcome::{Outcome, OutcomeFacts};
+        let s = serde_json::json!({
+            "insertion_time_s": 314.57, "perigee_km": 253.86, "apogee_km": 276.1,
+            "inclination_deg": 84.62, "final_t_s": 19.99, "final_alt_ft": -5.0,
+            "final_phase": "stage1", "end_reason": "plant: duration 20.00 s reached",
+        });
+        let f = OutcomeFacts {
+            failed: false,
+            final_alt_ft: -5.0,
+            unordered_safe_mode_cycles: 12,
+            peer_loss_entries: 1,
+            cutoff_perigee_km: Some(253.86),
+            perigee_floor_km: 400.0,
+        };
+        for o in Outcome::ALL {
+            let line = super::outcome_line(o, &f, &s);
+            assert!(line.starts_with(o.name()), "{line}");
+        }
+        let line = super::outcome_line(Outcome::Suborbital, &f, &s);
+        assert!(
+            line.contains("perigee 253.9 km below the floor 400.0 km"),
+            "{line}"
+        );
+        assert!(line.contains("apogee 276.1 km"), "{line}");
+        let line = super::outcome_line(Outcome::LossOfControl, &f, &s);
+        assert!(line.contains("12 cycle(s) (1 peer-loss entries)"), "{line}");
+        // An escape trajectory has no apogee: said so, never a number.
+        let mut escape = s.clone();
+        escape["apogee_km"] = serde_json::Value::Null;
+        let line = super::outcome_line(Outcome::Orbit, &f, &escape);
+        assert!(line.contains("apogee none (escape)"), "{line}");
+    }
+
+    #[test]
     fn speed_text_keeps_the_digits_that_matter() {
         assert_eq!(super::speed_text(1484.4), "1484");
         assert_eq!(super::speed_text(19.6), "20");
