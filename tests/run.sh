@@ -4,9 +4,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# System packages the build and the flight plots need (plotters: fontconfig + a TrueType font).
+# System packages the build and the flight plots need (plotters: fontconfig + a TrueType font;
+# DDS Security: OpenSSL's headers and pkg-config).
 need_apt=()
-for pkg in libfontconfig1-dev libfreetype-dev fonts-dejavu-core; do
+for pkg in libfontconfig1-dev libfreetype-dev fonts-dejavu-core libssl-dev pkg-config; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if ((${#need_apt[@]})); then
@@ -70,3 +71,42 @@ if ((ros2_rc == 5)); then
 fi
 ((ros2_rc == 0)) || exit "$ros2_rc"
 # --- end ROS 2 -------------------------------------------------------------------------------
+
+# --- DDS Security (docs/security.md) --------------------------------------------------------
+# The zulu_bus feature `dds-security` (authentication, access control, encryption): a plain
+# participant and another keystore's are never matched, a denied writer cannot be created, and
+# a lockstep flight over it is byte for byte the iceoryx2 flight. Last, because it rebuilds
+# the binaries with the feature (OpenSSL: libssl-dev, checked above with the other packages).
+echo "== DDS Security: the bus tests and a flight with a keystore (feature dds-security)"
+cargo build --release --locked --workspace --bins --features zulu_bus/dds-security
+cargo test --release --locked -p zulu_bus --features dds-security --lib dds_security
+cargo test --release --locked -p zulu_tests --features dds-security --test flights \
+  over_dds_security
+
+# --- Fuzzing (fuzz/Cargo.toml) ---------------------------------------------------------------
+# The cargo-fuzz targets, briefly, from the committed corpus (new inputs go to a scratch
+# directory, so the tree is untouched; a crash fails the run and leaves its input in
+# fuzz/artifacts/). Needs the nightly toolchain and cargo-fuzz; without them the corpus replay
+# on stable (tests/tests/fuzz_corpus.rs, above) is what runs, and this says so.
+fuzz_seconds=${ZULU_FUZZ_SECONDS:-10}
+if cargo +nightly fuzz --version >/dev/null 2>&1; then
+  echo "== cargo fuzz: every target for ${fuzz_seconds} s"
+  fuzz_scratch=$(mktemp -d)
+  for target in shared_memory cdr_sample config_text; do
+    mkdir -p "$fuzz_scratch/$target"
+    fuzz_rc=0
+    (cd fuzz && cargo +nightly fuzz run -s none "$target" "$fuzz_scratch/$target" \
+      "corpus/$target" -- -max_total_time="$fuzz_seconds" -print_final_stats=1) \
+      >"$fuzz_scratch/$target.log" 2>&1 || fuzz_rc=$?
+    grep -E "^(stat::number_of_executed_units|stat::new_units_added|Done)" \
+      "$fuzz_scratch/$target.log" || true
+    if ((fuzz_rc != 0)); then
+      tail -n 60 "$fuzz_scratch/$target.log" >&2
+      echo "tests/run.sh: cargo fuzz $target failed (exit $fuzz_rc); a crashing input is kept in fuzz/artifacts/$target/" >&2
+      exit 1
+    fi
+  done
+  rm -rf "$fuzz_scratch"
+else
+  echo "== cargo fuzz: skipped (no nightly toolchain with cargo-fuzz here); the corpus was replayed on stable"
+fi

@@ -466,8 +466,15 @@ impl PlantModel for Injector {
             let mut old = last;
             old.seq -= 2;
             old.stamp = Time::from_secs_f64((last.seq - 2) as f64 * 0.01);
+            // Bytes that are no frame, from the pinned peer itself: a flag byte of 2
+            // (`engine_on[1]`, byte 201) and a non-zero padding byte (204): refused by the
+            // bus, counted by cause, never stepped.
+            let mut flag_two = nan;
+            zerocopy::IntoBytes::as_mut_bytes(&mut flag_two)[201] = 2;
+            let mut padded = nan;
+            zerocopy::IntoBytes::as_mut_bytes(&mut padded)[204] = 0x5a;
             let p = self.made.publisher::<SensorFrame>(Topic::SensorFrame);
-            for bad in [last, nan, dup, old] {
+            for bad in [last, nan, dup, old, flag_two, padded] {
                 p.borrow_mut().publish(&bad).unwrap();
             }
         }
@@ -476,8 +483,8 @@ impl PlantModel for Injector {
 }
 
 /// The real flight software behind the FSW loop: malformed sensor frames are rejected and
-/// counted by the FSW (its telemetry, recorded), while the plant side counts the answers it
-/// refuses.
+/// counted by the FSW (its telemetry, recorded; bytes that are no frame by the bus, by cause),
+/// while the plant side counts the answers it refuses.
 #[test]
 fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     let toy = ToyPlant {
@@ -508,6 +515,13 @@ fn the_real_fsw_rejects_and_counts_malformed_sensor_frames() {
     assert_eq!(ps.commands_accepted, 200);
     assert!(ps.rejected_total >= 3, "{:?}", ps.rejected);
     assert_eq!(fs.foreign_samples, Default::default(), "all from the plant");
+    let sensor = &fs.bus_rejected["sensor_frame"];
+    assert_eq!(
+        (sensor.invalid_flag, sensor.non_zero_padding),
+        (1, 1),
+        "{sensor:?}"
+    );
+    assert_eq!(fs.bus_rejected_total, 2);
     let _ = std::fs::remove_dir_all(out);
 }
 

@@ -280,6 +280,9 @@ fn killing_the_plant_puts_the_fsw_in_safe_mode_and_the_flight_fails_loudly() {
             "run.lockstep_frame_timeout_ms=20",
         ])
         .args(["--set", "run.progress_period_s=5"])
+        // Paced (the same flight, a wall-clock pace only): unpaced, a loaded machine's test
+        // thread could read the first progress line after the plant had already finished.
+        .args(["--set", "run.lockstep_speedup_max=5"])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();

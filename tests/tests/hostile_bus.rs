@@ -93,12 +93,14 @@ fn finish(child: Child) -> Output {
 }
 
 /// A lockstep flight over iceoryx2 with a foreign publisher on its sensor-frame, actuator-
-/// command and plant-heartbeat services: sensor frames with an `engine_on` byte of 2 and of 3
-/// and one of random bytes (refused for its first fault), a command with a `cutoff` byte of 2,
-/// a heartbeat with a non-zero padding byte. The flight completes, each is counted where it
-/// arrived, and flight.csv is the untouched flight's.
+/// command and plant-heartbeat services, opened once the flight is under way (its peers
+/// pinned): sensor frames with an `engine_on` byte of 2 and of 3 and one of random bytes, a
+/// command with a `cutoff` byte of 2, a heartbeat with a non-zero padding byte. None is the
+/// pinned peer's, so each is dropped before its bytes are read and counted as foreign where it
+/// arrived (not as a malformed sample of the peer: `bus_loops` sends those through the peer's
+/// own publisher); the flight completes and flight.csv is the untouched flight's.
 #[test]
-fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_refused_counted_and_change_nothing() {
+fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_dropped_counted_and_change_nothing() {
     let (calm, hit) = (out_dir("iox2_calm"), out_dir("iox2_hit"));
     let duration = "run.duration_s=12".to_string();
     let o = common::fly(&config("nominal_iox2.toml"), &calm, &[&duration]);
@@ -136,11 +138,18 @@ fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_refused_counted_and_ch
         2,
     );
     let heartbeat = with_byte(&Health::default(), 26, 0x5a); // padding after `state`
-    let expected_garbage = cause(frames[2]);
     assert_eq!(cause(command), RejectCause::InvalidFlag);
     assert_eq!(cause(heartbeat), RejectCause::NonZeroPadding);
     {
         let mut intruder = Iox2Node::open(&prefix, "intruder").unwrap();
+        // The pins are made at the start-up handshake: a publisher there then would stop the
+        // start (two candidates). The plant's first heartbeat says the flight is under way.
+        let mut watch = intruder
+            .open_subscriber::<Health>(Topic::PlantHealth)
+            .unwrap();
+        wait_for("the plant's first heartbeat", CONNECT_TIMEOUT, || {
+            matches!(zulu_bus::Subscriber::try_recv(&mut watch), Ok(Some(_)))
+        });
         let mut frames_out = intruder
             .publisher::<SensorFrame>(Topic::SensorFrame)
             .unwrap();
@@ -166,54 +175,24 @@ fn foreign_iceoryx2_samples_with_bad_flags_or_garbage_are_refused_counted_and_ch
         // are connected).
         let o = finish(child);
         common::assert_short_flight(&o, &hit);
-        assert!(
-            stderr(&o).contains("the bus refused 5 malformed sample(s)"),
-            "{}",
-            stderr(&o)
-        );
     }
     prefix.remove_files();
 
     let (fsw, plant) = (stats(&hit, "fsw"), stats(&hit, "plant"));
-    let mut want_flags = 2;
-    let mut want_padding = 0;
-    match expected_garbage {
-        RejectCause::InvalidFlag => want_flags += 1,
-        RejectCause::NonZeroPadding => want_padding += 1,
-        other => panic!("shared memory has no {other:?}"),
-    }
-    assert_eq!(
-        count(&fsw, "sensor_frame", RejectCause::InvalidFlag),
-        want_flags,
-        "{fsw}"
-    );
-    assert_eq!(
-        count(&fsw, "sensor_frame", RejectCause::NonZeroPadding),
-        want_padding,
-        "{fsw}"
-    );
-    assert_eq!(
-        count(&fsw, "plant/health", RejectCause::NonZeroPadding),
-        1,
-        "{fsw}"
-    );
-    assert_eq!(fsw["bus_rejected_total"], 4, "{fsw}");
-    assert_eq!(
-        count(&plant, "actuator_command", RejectCause::InvalidFlag),
-        1,
-        "{plant}"
-    );
-    assert_eq!(plant["bus_rejected_total"], 1, "{plant}");
-    // Refused by the bus, so never seen by the values' checks either.
+    assert_eq!(fsw["foreign_samples"]["sensor_frame"], 3, "{fsw}");
+    assert_eq!(fsw["foreign_samples"]["plant_health"], 1, "{fsw}");
+    assert_eq!(plant["foreign_samples"]["actuator_command"], 1, "{plant}");
+    // Dropped before their bytes were read: no malformed sample of a peer, no value refused.
+    assert_eq!(fsw["bus_rejected_total"], 0, "{fsw}");
+    assert_eq!(plant["bus_rejected_total"], 0, "{plant}");
     assert_eq!(plant["rejected_total"], 0, "{plant}");
     let s = summary(&hit);
-    assert_eq!(s["bus_rejected_total"], 5, "{s}");
     assert_eq!(s["rejected_frames"], 0, "{s}");
     assert_eq!(s["fsw_safe_mode_cycles"], 0, "{s}");
     let read = |d: &Path| std::fs::read(d.join("flight.csv")).unwrap();
     assert!(
         read(&calm) == read(&hit),
-        "the refused samples changed the flight"
+        "the foreign samples changed the flight"
     );
     for d in [calm, hit] {
         let _ = std::fs::remove_dir_all(d);
