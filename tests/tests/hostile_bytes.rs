@@ -234,6 +234,7 @@ fn the_flight_software_accounts_for_every_corrupted_frame_and_ground_command() {
         + t.ground_rejected_out_of_range
         + t.ground_rejected_duplicate
         + t.ground_rejected_out_of_order
+        + t.ground_rejected_seq_jump
         + t.ground_rejected_stale;
     assert_eq!(t.ground_accepted + ground_rejected, commands, "{t:?}");
 
