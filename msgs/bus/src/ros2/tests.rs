@@ -776,7 +776,7 @@ mod dds_security {
         let mut got = Vec::new();
         wait_for("3 frames over DDS Security", DISCOVERY_TIMEOUT, || {
             while let Some(m) = rx.try_recv().unwrap() {
-                got.push(m);
+                got.push(super::valid(m));
             }
             got.len() >= 3
         });
