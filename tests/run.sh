@@ -49,7 +49,7 @@ cargo test --workspace --release --locked
 
 # The workspace run above already flies one short real-time flight (a stall that must be
 # recorded, counted and reported: timing_realtime.rs, safe on any host). The strict budget
-# tests (issue 6, docs/timing.md) need a host that can schedule a 100 Hz SCHED_FIFO loop on
+# tests (docs/timing.md) need a host that can schedule a 100 Hz SCHED_FIFO loop on
 # time; opt in on one. They fly alone, after everything else.
 if [[ "${ZULU_REALTIME_TESTS:-0}" == 1 ]]; then
   echo "== real-time budget tests (ZULU_REALTIME_TESTS=1)"

@@ -1,5 +1,5 @@
 //! Full nominal flight, release to orbit insertion + 2 s (31,657 frames at 100 Hz), timed side
-//! by side (issue 5's performance goal: <= 0.3 s over iceoryx2, >= 1000x real time):
+//! by side (the performance goal: <= 0.3 s over iceoryx2, >= 1000x real time):
 //! * `in-process`: `zulu_fsw` against `zulu_plant` in this process, no bus: the compute floor;
 //! * `iceoryx2` / `ros2`: `zulu fly` with the two processes in lockstep on that transport.
 //!   "flight" is the launcher's supervised span (both processes start to both exit, from

@@ -866,7 +866,7 @@ pub fn fly<F: FswSection, P: Section>(
                     serde_json::to_string_pretty(&tj).unwrap_or_default(),
                 );
                 extra["timing"] = tj;
-                // One histogram PNG per distribution, next to timing.json (issue 6).
+                // One histogram PNG per distribution, next to timing.json (docs/timing.md).
                 if let Err(e) =
                     crate::timing_plots::write_timing_histograms(&out, &samples, &cfg.timing)
                 {

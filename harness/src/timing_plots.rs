@@ -1,4 +1,4 @@
-//! Histograms of a real-time run's timing distributions (issue 6), cyclictest style: one PNG
+//! Histograms of a real-time run's timing distributions (docs/timing.md), cyclictest style: one PNG
 //! per distribution, counts on a log scale so the rare slow cycles that budgets are about
 //! stay visible next to the tens of thousands of ordinary ones.
 //!

@@ -23,7 +23,7 @@ fn assert_same_flight_csv(a: &Path, b: &Path, why: &str) {
     assert!(read(a) == read(b), "{why}");
 }
 
-/// flight.csv has exactly issue 5's columns, one row per FSW cycle.
+/// flight.csv has exactly the documented columns, one row per FSW cycle.
 fn check_flight_csv(out: &Path, duration_s: f64) {
     let text = std::fs::read_to_string(out.join("flight.csv")).expect("flight.csv");
     let mut lines = text.lines();

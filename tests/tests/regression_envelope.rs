@@ -1,4 +1,4 @@
-//! Full-flight SIL regression (issue 5): the nominal lockstep flight over iceoryx2, flown once
+//! Full-flight SIL regression: the nominal lockstep flight over iceoryx2, flown once
 //! through `zulu fly` (two processes) and shared by every test here:
 //! * each row of the seed envelope (`docs/seed.md`, last section) is its
 //!   own test, the measured value in its failure message;

@@ -1,4 +1,4 @@
-//! Real-time flights on the two cores (issue 6): `zulu fly launch_configs/realtime_iox2.toml`
+//! Real-time flights on the two cores (docs/timing.md): `zulu fly launch_configs/realtime_iox2.toml`
 //! with the FSW at 100 Hz on core 1 under SCHED_FIFO and the plant on core 0, its timing
 //! measured per cycle into `timing.json` and held to the config's `[timing]` budgets.
 //!
@@ -125,7 +125,7 @@ fn col(header: &[String], name: &str) -> usize {
         .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
 }
 
-/// Every field issue 6 asks of `timing.json`, present and sane; the three histograms.
+/// Every field docs/timing.md promises in `timing.json`, present and sane; the three histograms.
 fn assert_timing_json_complete(t: &serde_json::Value, out: &Path) {
     for k in [
         "frames",
@@ -301,7 +301,7 @@ fn a_20_s_realtime_iceoryx2_flight_has_no_deadline_miss_and_meets_the_default_bu
     common::assert_short_flight(&o, &out);
     let t = timing_json(&out);
 
-    // Issue 6's fields, all of them, and the histograms.
+    // The documented fields, all of them, and the histograms.
     assert_timing_json_complete(&t, &out);
     assert_eq!(t["sched_policy"], "SCHED_FIFO");
 
@@ -333,7 +333,7 @@ fn a_20_s_realtime_iceoryx2_flight_has_no_deadline_miss_and_meets_the_default_bu
     );
     // The answer is back inside the frame (10 ms), and typically within microseconds: the
     // FSW is released before the plant publishes and polls for the frame, so the median is
-    // within the compute budget (issue 6's goal, reported in docs/timing.md: <= 10 us).
+    // within the compute budget (the goal, reported in docs/timing.md: <= 10 us).
     assert!(f(&t, &["sensor_to_command_us", "max"]) < 9_500.0, "{t}");
     assert!(
         f(&t, &["sensor_to_command_us", "p50"]) < compute_budget_us,

@@ -1,5 +1,5 @@
 //! After a run: the processes' records merged by `seq` into `flight.csv` (one row per FSW
-//! cycle, issue 5's columns) and `summary.json`.
+//! cycle, the regression columns) and `summary.json`.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -13,7 +13,7 @@ use crate::table::{Table, TableError};
 
 pub use crate::error::MergeError;
 
-/// The columns of `flight.csv`, in order, named exactly as issue 5 lists them.
+/// The columns of `flight.csv`, in order, named as the regression tests and plots read them.
 pub const FLIGHT_COLUMNS: [&str; 44] = [
     "t_s",
     "phase",
@@ -388,7 +388,7 @@ pub fn merge_flight_tables(
     Ok(facts)
 }
 
-/// `summary.json`: issue 5's keys plus the run's bookkeeping.
+/// `summary.json`: the regression keys plus the run's bookkeeping.
 pub fn summary_json(
     facts: &FlightFacts,
     outcome: super::outcome::Outcome,

@@ -1,4 +1,4 @@
-//! `timing.json` of a real-time run (issue 6) from the processes' timing records, and the
+//! `timing.json` of a real-time run (docs/timing.md) from the processes' timing records, and the
 //! `[timing]` budgets it is held to.
 
 use std::path::Path;
@@ -130,7 +130,7 @@ impl TimingReport {
             "plant_core": ctx["plant_core"],
             "rate_hz": ctx["rate_hz"],
             "transport": ctx["transport"],
-            // Every skipped or late frame, counted (issue 6): frames the FSW dropped for a
+            // Every skipped or late frame, counted: frames the FSW dropped for a
             // newer one, releases that passed during an overrun, commands after their frame.
             "frames_skipped": ctx["frames_skipped"],
             "missed_releases": ctx["missed_releases"],

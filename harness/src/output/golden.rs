@@ -1,6 +1,6 @@
 //! The golden tier: the nominal run's summary and a time history decimated to 1 s, committed
 //! under `tests/golden/`, and the comparison that fails when a change moves the flight by more
-//! than the tolerances of issue 5 anywhere in flight. Updating the golden is an explicit step
+//! than the regression tolerances anywhere in flight. Updating the golden is an explicit step
 //! (`ZULU_UPDATE_GOLDEN=1`, see `docs/flight_records.md`).
 
 use std::fmt::Write as _;
@@ -9,7 +9,7 @@ use super::flight_table::FlightTable;
 use crate::error::FlightTableError;
 pub use crate::error::GoldenError;
 
-/// Issue 5's tolerances.
+/// The regression tolerances: how far a flight may stray from the golden.
 #[derive(Debug, Clone, Copy, serde::Serialize)]
 pub struct Tolerances {
     /// Altitude, relative to the golden value at the same time.

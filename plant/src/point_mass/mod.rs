@@ -1,4 +1,4 @@
-//! The trajectory tool (issue 3: "the guidance command profile ... produced by a reproducible
+//! The trajectory tool (its requirement: "the guidance command profile ... produced by a reproducible
 //! trajectory tool"): a point-mass ascent of the vehicle data set over the rotating WGS-84
 //! Earth with J2 gravity and the US 1976 atmosphere of [`crate::env`], a pitch program shaped
 //! like the seed's ([`steering`]), and a shooting method ([`design`]) that tunes it onto the

@@ -1,4 +1,4 @@
-//! The data set reproduces every number the seed gives (issue 2 section 1): each check is
+//! The data set reproduces every number the seed gives: each check is
 //! computed from the loaded data by `zulu_vehicle::checks`.
 
 use zulu_vehicle::checks::{seed_checks, Check};

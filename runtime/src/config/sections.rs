@@ -166,7 +166,7 @@ impl RunConfig {
     }
 }
 
-/// `[timing]`: real-time budgets (issue 6). `zulu fly` on a real-time config fails when one
+/// `[timing]`: real-time budgets (docs/timing.md). `zulu fly` on a real-time config fails when one
 /// breaks, and says which and by how much.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -1,5 +1,5 @@
 //! Conversions from the Zulu bus messages to the standard ROS 2 types of [`super::standard`]
-//! (issue 7): what a monitor thread publishes beside the `zulu_msgs` topics so stock tools
+//! (docs/ros2.md): what a monitor thread publishes beside the `zulu_msgs` topics so stock tools
 //! plot the flight with nothing built.
 //!
 //! Units: the standard types are SI (REP 103), the bus uses the seed's feet, so lengths and

@@ -8,7 +8,7 @@
 //!   `/zulu/fsw/health`, `/zulu/plant/health`), typed `zulu_msgs/msg/<Type>`
 //!   ([`crate::BusMessage::ROS_TYPE`]; the `.msg` files are `msgs/msg/*.msg`).
 //! * QoS reliable, volatile, keep-last 10 ([`bus_qos`]) on every topic.
-//! * Standard-type mirrors (issue 7): types in [`standard`], conversions in [`mirror`]: `sensor_msgs/Imu`,
+//! * Standard-type mirrors (docs/ros2.md): types in [`standard`], conversions in [`mirror`]: `sensor_msgs/Imu`,
 //!   `geometry_msgs/Vector3Stamped`, `diagnostic_msgs/DiagnosticArray`, `rosgraph_msgs/Clock`,
 //!   published with [`Ros2Node::ros_publisher`] on any name (`"imu"` is `/zulu/imu`,
 //!   `"/clock"` stays absolute).

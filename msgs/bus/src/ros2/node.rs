@@ -107,7 +107,7 @@ impl Ros2Node {
         &self.config
     }
 
-    /// A publisher of any [`RosType`] (the standard mirrors of issue 7, or a bus message) on
+    /// A publisher of any [`RosType`] (a standard-type mirror, or a bus message) on
     /// `topic`: relative names go under `/zulu` (`"imu"` is `/zulu/imu`, `"fsw/health"` is
     /// `/zulu/fsw/health`), absolute ones stay (`"/clock"`).
     pub fn ros_publisher<M: RosType>(

@@ -1,4 +1,4 @@
-//! Standard ROS 2 message types the Zulu bus mirrors its own messages into (issue 7), so a bare
+//! Standard ROS 2 message types the Zulu bus mirrors its own messages into (docs/ros2.md), so a bare
 //! ROS 2 install (rqt, PlotJuggler, Foxglove, `ros2 topic echo`) reads them with nothing built.
 //!
 //! Each struct is the CDR layout of the stock message, field by field, in the order of its
