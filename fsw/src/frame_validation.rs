@@ -40,6 +40,13 @@ pub struct TimingRules {
     pub relaxed: bool,
 }
 
+/// The slack of the stamp comparisons (s): bus stamps are whole nanoseconds, each within half
+/// a nanosecond of its frame's time, so a stamp difference is within 1 ns of the period's
+/// multiple (a period such as 1/300 s is no whole number of ns); 2 ns also covers the f64
+/// rounding of the comparison. Without it `stamp_tolerance_s = 0` or `max_frame_gap_s` equal
+/// to the period, both allowed, would refuse genuine frames.
+pub const STAMP_SLACK_S: f64 = 2e-9;
+
 fn finite(a: &[f64]) -> bool {
     a.iter().all(|v| v.is_finite())
 }
@@ -112,7 +119,9 @@ pub fn check_frame(
         return Ok(dt);
     }
     let expected = (f.seq - a.seq) as f64 * timing.period_s;
-    if (dt - expected).abs() > timing.tolerance_s || dt > timing.max_gap_s {
+    if (dt - expected).abs() > timing.tolerance_s + STAMP_SLACK_S
+        || dt > timing.max_gap_s + STAMP_SLACK_S
+    {
         return Err(Rejection::Stale);
     }
     Ok(dt)
@@ -139,6 +148,37 @@ mod tests {
             tolerance_s: 0.002,
             max_gap_s: 0.2,
             relaxed: false,
+        }
+    }
+
+    /// A period that is no whole number of ns (300 Hz), at the tightest rules allowed
+    /// (`stamp_tolerance_s = 0`, `max_frame_gap_s` = the period): every genuine frame is
+    /// taken; a stamp off by more than the slack is not.
+    #[test]
+    fn whole_nanosecond_stamps_pass_the_tightest_rules_allowed() {
+        let lim = SensorLimits::default();
+        let period_s = 1.0 / 300.0;
+        let tight = TimingRules {
+            period_s,
+            tolerance_s: 0.0,
+            max_gap_s: period_s,
+            relaxed: false,
+        };
+        for k in 0..3000u64 {
+            let prev = frame(k, k as f64 * period_s);
+            let a = Some(Anchor {
+                seq: k,
+                stamp_ns: prev.stamp.as_nanos(),
+            });
+            let next = frame(k + 1, (k + 1) as f64 * period_s);
+            assert!(
+                check_frame(&next, a, &lim, &tight).is_ok(),
+                "frame {}",
+                k + 1
+            );
+            let mut late = next;
+            late.stamp = Time::from_secs_f64((next.stamp.as_nanos() + 4) as f64 * 1e-9);
+            assert_eq!(check_frame(&late, a, &lim, &tight), Err(Rejection::Stale));
         }
     }
 

@@ -15,7 +15,7 @@ pub struct TimeTable<const N: usize> {
 
 /// The whole text of `path`; the error names it.
 pub(crate) fn read_text(path: &Path) -> Result<String, FswError> {
-    std::fs::read_to_string(path).map_err(|source| FswError::Io {
+    zulu_msgs::input_file::read_text(path).map_err(|source| FswError::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -8,7 +8,7 @@ use std::process::{Child, ChildStderr, Command, ExitStatus, Stdio};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::config::{ConfigError, FswSection, LaunchConfig, Mode, Section};
+use crate::config::{ConfigError, FswSection, LaunchConfig, Mode, Section, Transport};
 use crate::error::{BinaryError, OutputError, PlotError};
 use crate::flight::merge::{merge_flight, merge_flight_tables, summary_json};
 use crate::flight::merge::{MergeError, PairingProblem};
@@ -103,7 +103,13 @@ pub enum FlyError {
     /// not to be taken (exit 1).
     #[error(transparent)]
     Lock(#[from] LockError),
-    #[error("cannot create {}: {source}", path.display())]
+    /// `--out` names something that is not a directory (exit 2).
+    #[error("--out {}: not a directory (the run's outputs go into a directory)", path.display())]
+    OutNotDirectory { path: PathBuf },
+    /// `ROS_DOMAIN_ID` is no domain id, and the run joins ROS 2 (exit 2).
+    #[error("{0}")]
+    DomainId(#[source] zulu_bus::BusError),
+    #[error("cannot create the output directory {}: {source}", path.display())]
     CreateOut {
         path: PathBuf,
         #[source]
@@ -139,8 +145,6 @@ pub enum FlyError {
         #[source]
         source: std::io::Error,
     },
-    #[error("cannot write summary.json: {0}")]
-    Summary(#[source] std::io::Error),
     /// The flight ran and failed: every cause found.
     #[error(transparent)]
     Failed(Box<FlightFailure>),
@@ -152,7 +156,11 @@ impl FlyError {
     pub fn is_refusal(&self) -> bool {
         matches!(
             self,
-            FlyError::Config(_) | FlyError::Prefix(_) | FlyError::Lock(LockError::Busy { .. })
+            FlyError::Config(_)
+                | FlyError::Prefix(_)
+                | FlyError::Lock(LockError::Busy { .. })
+                | FlyError::OutNotDirectory { .. }
+                | FlyError::DomainId(_)
         )
     }
 
@@ -178,6 +186,13 @@ pub enum Problem {
     },
     #[error("interrupted by {}", zulu_runtime::signal_name(*signal))]
     Interrupted { signal: libc::c_int },
+    /// A process stopped cleanly on a stop signal zulu did not send (someone else's kill):
+    /// the flight was cut short from outside, whatever the process gave as its ending.
+    #[error("{name} was stopped by {} from outside zulu", zulu_runtime::signal_name(*signal))]
+    StoppedFromOutside {
+        name: &'static str,
+        signal: libc::c_int,
+    },
     #[error("{process}: {source}")]
     Stats {
         process: &'static str,
@@ -199,10 +214,11 @@ pub enum Problem {
     NoTimingRecord(#[source] TableError),
     #[error("run outputs: {0}")]
     Outputs(#[source] OutputError),
-    /// summary.json, written before the outputs, could not be rewritten with the outcome
-    /// `aborted` after they failed.
-    #[error("cannot rewrite summary.json: {0}")]
-    SummaryRewrite(#[source] std::io::Error),
+    /// summary.json could not be written (it is written whole or not at all: never a
+    /// truncated file), or not rewritten with the outcome `aborted` after a later output
+    /// failed.
+    #[error("cannot write summary.json: {0}")]
+    Summary(#[source] std::io::Error),
 }
 
 /// Where a failed flight got to (from its records and the processes' stats).
@@ -212,6 +228,9 @@ pub struct Reached {
     pub t_s: f64,
     /// When the records end earlier than `t_s` (by over half a frame): their last time (s).
     pub records_end_t_s: Option<f64>,
+    /// `t_s` is only the records' end: neither process wrote its stats (both killed), so the
+    /// flight may have gone up to a flush period (a second of wall clock) further.
+    pub at_least: bool,
     pub alt_ft: f64,
     pub phase: String,
 }
@@ -238,9 +257,10 @@ impl std::fmt::Display for FlightFailure {
                 let records_end = r
                     .records_end_t_s
                     .map_or(String::new(), |t| format!("records end at t = {t:.2} s, "));
+                let at = if r.at_least { "at or after" } else { "at" };
                 write!(
                     f,
-                    "zulu: flight failed at t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
+                    "zulu: flight failed {at} t = {:.2} s ({records_end}alt {:.0} ft, phase {}; ended: {ending}): {problems}",
                     r.t_s, r.alt_ft, r.phase
                 )?;
                 if let Some(l) = &self.losses {
@@ -318,7 +338,7 @@ pub fn describe(name: &str, s: ExitStatus) -> String {
 
 /// Why the flight ended, the first cause that applies: the launcher interrupted (which
 /// signal), a process that failed or was killed (its status or signal), else what the plant
-/// says ended it (duration reached, orbit insertion, below ground, ...) and the FSW's own
+/// says ended it (duration reached, cutoff commanded, below ground, ...) and the FSW's own
 /// reason when it is not the plant's end; `unknown` only without any stats.
 pub fn end_reason(
     interrupted_by: Option<libc::c_int>,
@@ -487,6 +507,24 @@ pub fn losses_text(summary: &serde_json::Value) -> Option<String> {
     (!parts.is_empty()).then(|| parts.join("; "))
 }
 
+/// Writes `summary.json` in `out` whole or not at all: into a temporary file renamed over it,
+/// so a full disk leaves no empty or truncated summary (the temporary is removed).
+fn write_summary(out: &Path, summary: &serde_json::Value) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
+    let tmp = out.join(".summary.json.tmp");
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(text.as_bytes())?;
+        f.sync_all()
+    });
+    match written.and_then(|()| std::fs::rename(&tmp, out.join("summary.json"))) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
 fn signal(child: &Child, sig: libc::c_int) {
     // SAFETY: plain kill(2) on our own child's pid.
     unsafe { libc::kill(child.id() as libc::pid_t, sig) };
@@ -506,6 +544,18 @@ pub fn fly<F: FswSection, P: Section>(
     let out = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("runs").join(stem));
+    if out.exists() && !out.is_dir() {
+        return Err(FlyError::OutNotDirectory { path: out });
+    }
+    // The DDS domain, when anything of the run joins ROS 2: a bad `ROS_DOMAIN_ID` refused
+    // here, before the processes start (they would each fail on it).
+    let joins_ros2 =
+        cfg.run.transport == Transport::Ros2 || cfg.ros2.monitor || cfg.ros2.ground_commands;
+    if joins_ros2 && cfg.ros2.domain_id < 0 {
+        zulu_bus::ros2::Ros2Config::new("zulu")
+            .resolve_domain_id()
+            .map_err(FlyError::DomainId)?;
+    }
     std::fs::create_dir_all(&out).map_err(|source| FlyError::CreateOut {
         path: out.clone(),
         source,
@@ -589,14 +639,17 @@ pub fn fly<F: FswSection, P: Section>(
                 Ok(())
             })
         };
-        cmd.arg("--config")
-            .arg(config)
-            .arg("--out")
-            .arg(&out)
-            .arg("--prefix")
-            .arg(prefix.as_str())
-            .arg("--epoch-ns")
-            .arg(epoch_ns.to_string())
+        // `--key=value`, one argument each: a value that starts with `-` (a prefix `-x`, an
+        // output directory `-o`) is never read as an option.
+        let opt = |key: &str, value: &std::ffi::OsStr| {
+            let mut arg = std::ffi::OsString::from(format!("--{key}="));
+            arg.push(value);
+            arg
+        };
+        cmd.arg(opt("config", config.as_os_str()))
+            .arg(opt("out", out.as_os_str()))
+            .arg(opt("prefix", prefix.as_str().as_ref()))
+            .arg(format!("--epoch-ns={epoch_ns}"))
             .stdin(Stdio::null())
             // The children die with the launcher (`zulu_runtime::start_process`).
             .env(
@@ -649,6 +702,9 @@ pub fn fly<F: FswSection, P: Section>(
     let mut terminated = false;
     let mut interrupted = false;
     let mut killed = false;
+    // Which child zulu itself stopped: a child stopped by a signal from anyone else fails
+    // the run (`Problem::StoppedFromOutside`), whatever it reports as its ending.
+    let (mut stopped_plant, mut stopped_fsw) = (false, false);
     let exits = crate::exit_watch::ExitWatch::new(&[&plant, &fsw]);
     while plant_st.is_none() || fsw_st.is_none() {
         // Woken by an exit (or Ctrl-C); the grace timers below need no finer resolution.
@@ -676,6 +732,7 @@ pub fn fly<F: FswSection, P: Section>(
                 zulu_runtime::stop_signal().map_or("stop signal".into(), zulu_runtime::signal_name)
             );
             [&plant, &fsw].iter().for_each(|c| signal(c, libc::SIGTERM));
+            (stopped_plant, stopped_fsw) = (true, true);
         }
         if (plant_st.is_some() || fsw_st.is_some()) && first_end.is_none() {
             first_end = Some(Instant::now());
@@ -692,9 +749,11 @@ pub fn fly<F: FswSection, P: Section>(
                 terminated = true;
                 if plant_st.is_none() {
                     signal(&plant, libc::SIGTERM);
+                    stopped_plant = true;
                 }
                 if fsw_st.is_none() {
                     signal(&fsw, libc::SIGTERM);
+                    stopped_fsw = true;
                 }
             }
             if t.elapsed() > wait + Duration::from_secs(3) && !killed {
@@ -747,6 +806,23 @@ pub fn fly<F: FswSection, P: Section>(
             })
         })
         .ok();
+    let outside = [
+        (
+            "plant",
+            plant_stats.as_ref().and_then(|s| s.stop_signal),
+            stopped_plant,
+        ),
+        (
+            "fsw",
+            fsw_stats.as_ref().and_then(|s| s.stop_signal),
+            stopped_fsw,
+        ),
+    ];
+    for (name, sig, by_zulu) in outside {
+        if let (Some(signal), false) = (sig, by_zulu) {
+            problems.push(Problem::StoppedFromOutside { name, signal });
+        }
+    }
     if let Some(note) = foreign_note(plant_stats.as_ref(), fsw_stats.as_ref()) {
         eprintln!("{note}");
     }
@@ -809,10 +885,9 @@ pub fn fly<F: FswSection, P: Section>(
                 "config": serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null),
                 "git_commit": git_commit(),
             });
-            let _ = std::fs::write(
-                out.join("summary.json"),
-                serde_json::to_string_pretty(&summary).unwrap_or_default(),
-            );
+            if let Err(e) = write_summary(&out, &summary) {
+                problems.push(Problem::Summary(e));
+            }
             return Err(FlyError::Failed(Box::new(FlightFailure {
                 problems,
                 ending,
@@ -894,11 +969,9 @@ pub fn fly<F: FswSection, P: Section>(
     let (losses, rejections) = loss_counters(plant_stats.as_ref(), fsw_stats.as_ref(), &facts);
     summary["losses"] = losses;
     summary["rejections"] = rejections;
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(&summary).unwrap_or_default(),
-    )
-    .map_err(FlyError::Summary)?;
+    if let Err(e) = write_summary(&out, &summary) {
+        problems.push(Problem::Summary(e));
+    }
     // flight.mcap, plots/*.png, envelope.md from the records just merged (harness/src/output).
     match crate::output::finish_run_outputs(&out, mcap, fsw_table) {
         // The CSVs hold every recorded value bit for bit and flight.mcap every bus message:
@@ -912,11 +985,8 @@ pub fn fly<F: FswSection, P: Section>(
         outcome_facts.failed = true;
         outcome = classify(&outcome_facts);
         set_outcome(&mut summary, outcome);
-        if let Err(e) = std::fs::write(
-            out.join("summary.json"),
-            serde_json::to_string_pretty(&summary).unwrap_or_default(),
-        ) {
-            problems.push(Problem::SummaryRewrite(e));
+        if let Err(e) = write_summary(&out, &summary) {
+            problems.push(Problem::Summary(e));
         }
     }
     if !problems.is_empty() {
@@ -938,6 +1008,7 @@ pub fn fly<F: FswSection, P: Section>(
             reached: Some(Reached {
                 t_s: reached_t_s,
                 records_end_t_s,
+                at_least: plant_stats.is_none() && fsw_stats.is_none(),
                 alt_ft: facts.final_alt_ft,
                 phase: facts.final_phase.clone(),
             }),

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use zulu_harness::flight::outcome::{Outcome, OutcomeFacts};
 use zulu_harness::launcher::fly;
+use zulu_runtime::config::escape_controls;
 
 /// Every exit status `zulu` gives (`main` below, `Outcome::exit_code` and `FlyError`; 2 also
 /// for clap's usage errors). A flight's outcome is summary.json's `outcome`.
@@ -13,8 +14,8 @@ const EXIT_CODES: &str = "\
 Exit codes (summary.json `outcome`; harness/README.md, \"Outcomes\"):
   0  orbit: the FSW commanded cutoff and the perigee at cutoff is at or above
      run.orbit_perigee_floor_km (default 150 km); also --help and --version
-  1  aborted: the flight failed or could not start: plant or fsw failed or was killed,
-     Ctrl-C or another stop signal, a timing budget broken, a record, stats file or output
+  1  aborted: the flight failed or could not start: plant or fsw failed, was killed or
+     was stopped by a signal from outside zulu, Ctrl-C or another stop signal, a timing budget broken, a record, stats file or output
      missing, unwritable or not pairing up (stderr names it)
   2  the config was refused (unknown key, wrong type, out-of-range value, a params_dir or
      vehicle_dir that does not load), or the command line is wrong
@@ -82,12 +83,17 @@ fn main() -> ExitCode {
                     eprintln!("zulu: {}", outcome_line(r.outcome, &r.outcome_facts, s));
                     ExitCode::from(r.outcome.exit_code())
                 }
+                // Errors quote input (file names, keys, a child's error line): their control
+                // characters are shown escaped, never sent raw to the terminal.
                 Err(e) if e.is_refusal() => {
-                    eprintln!("zulu: config refused: {e}");
+                    eprintln!(
+                        "zulu: config refused: {}",
+                        escape_controls(&e.to_string(), false)
+                    );
                     ExitCode::from(e.exit_code())
                 }
                 Err(e) => {
-                    eprintln!("{e}");
+                    eprintln!("{}", escape_controls(&e.to_string(), false));
                     ExitCode::from(e.exit_code())
                 }
             }

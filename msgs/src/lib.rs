@@ -22,6 +22,7 @@ mod fsw_telemetry;
 mod ground_command;
 mod ground_command_verdict;
 mod health;
+pub mod input_file;
 mod phase;
 mod plant_truth;
 mod sensor_frame;

@@ -69,6 +69,9 @@ pub struct FswStats {
     /// the plant's own records end earlier (a killed plant).
     pub last_frame_t_s: f64,
     pub end_reason: String,
+    /// The stop signal (SIGINT, SIGTERM, SIGHUP) this process received, if any: the launcher
+    /// fails a run whose process was stopped by a signal it did not send itself.
+    pub stop_signal: Option<i32>,
     pub rt: RtStatus,
 }
 
@@ -109,6 +112,9 @@ pub struct PlantStats {
     pub insertion_time_s: Option<f64>,
     pub end_time_s: f64,
     pub end_reason: String,
+    /// The stop signal (SIGINT, SIGTERM, SIGHUP) this process received, if any: the launcher
+    /// fails a run whose process was stopped by a signal it did not send itself.
+    pub stop_signal: Option<i32>,
     pub truth_records_dropped: u64,
     /// Sensor frames / heartbeats the recorders could not take (real time only; lockstep waits).
     pub sensor_records_dropped: u64,

@@ -450,3 +450,127 @@ fn ranges_that_hang_or_make_nonsense_are_refused() {
         &["wind.gusts[0].peak_ned_ft_s[1]", "overlapping gusts"],
     );
 }
+
+/// `zulu fly` with `args`, under a hard timeout: its exit code and stderr; None if it hung.
+fn zulu_fly_within(args: &[&std::ffi::OsStr], secs: u64) -> Option<(Option<i32>, String)> {
+    let mut child = std::process::Command::new(common::zulu())
+        .arg("fly")
+        .args(args)
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    while std::time::Instant::now() < deadline {
+        if child.try_wait().unwrap().is_some() {
+            let o = child.wait_with_output().unwrap();
+            return Some((
+                o.status.code(),
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+            ));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    None
+}
+
+/// A config or a vehicle table that is no regular file (a FIFO nobody writes, a device that
+/// never ends, a directory) is refused at once with exit 2, never read: no hang, no memory
+/// exhausted. The same for an `--out` that is a file.
+#[test]
+fn inputs_that_are_no_regular_file_are_refused_at_once() {
+    let dir = std::env::temp_dir().join(format!("zulu_cfg_special_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let fifo = dir.join("fifo.toml");
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    // A vehicle directory whose mass table is a FIFO.
+    let vehicle = dir.join("vehicle");
+    std::fs::create_dir_all(&vehicle).unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../plant/data");
+    for e in std::fs::read_dir(&data).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), vehicle.join(e.file_name())).unwrap();
+    }
+    std::fs::remove_file(vehicle.join("mass_properties.csv")).unwrap();
+    assert!(std::process::Command::new("mkfifo")
+        .arg(vehicle.join("mass_properties.csv"))
+        .status()
+        .unwrap()
+        .success());
+    let nominal = configs_dir().join("nominal_iox2.toml");
+    let vehicle_set = format!("plant.vehicle_dir={}", vehicle.display());
+    let cases: Vec<(Vec<std::ffi::OsString>, &str)> = vec![
+        (
+            vec![fifo.clone().into(), "--out".into(), out.clone().into()],
+            "not a regular file",
+        ),
+        (
+            vec!["/dev/zero".into(), "--out".into(), out.clone().into()],
+            "not a regular file",
+        ),
+        (
+            vec![dir.clone().into(), "--out".into(), out.clone().into()],
+            "a directory",
+        ),
+        (
+            vec![
+                nominal.clone().into(),
+                "--out".into(),
+                out.clone().into(),
+                "--set".into(),
+                vehicle_set.into(),
+            ],
+            "mass_properties.csv",
+        ),
+        (
+            vec![nominal.clone().into(), "--out".into(), fifo.clone().into()],
+            "not a directory",
+        ),
+    ];
+    for (args, says) in cases {
+        let argv: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+        let (code, err) = zulu_fly_within(&argv, 20).unwrap_or_else(|| panic!("hung: {args:?}"));
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        has(&err, &["config refused", says]);
+        assert!(err.len() < 2048, "bounded: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// What an error echoes of the input is shown with its control characters escaped: a
+/// terminal escape or a newline in a key or value can neither drive the terminal nor forge
+/// a line of output.
+#[test]
+fn echoed_input_never_carries_raw_control_characters() {
+    let esc = "\u{1b}]0;pwned\u{7}\u{1b}[2J";
+    let e = refuse(&format!("[run]\n\"{esc}x\\nfake: orbit\" = 1\n"), &[]);
+    assert!(!e.contains('\u{1b}') && !e.contains('\u{7}'), "{e:?}");
+    let e = refuse("", &[&format!("run.duration_s={esc}20")]);
+    assert!(!e.contains('\u{1b}') && !e.contains('\u{7}'), "{e:?}");
+    let e = refuse(&format!("[run]\nprefix = \"{esc}\"\n"), &[]);
+    assert!(!e.contains('\u{1b}'), "{e:?}");
+    // Through zulu's own stderr too.
+    let dir = std::env::temp_dir().join(format!("zulu_cfg_esc_{}", std::process::id()));
+    let set = format!("run.duration_s={esc}20");
+    let (code, err) = zulu_fly_within(
+        &[
+            configs_dir().join("nominal_iox2.toml").as_os_str(),
+            "--out".as_ref(),
+            dir.as_os_str(),
+            "--set".as_ref(),
+            set.as_ref(),
+        ],
+        20,
+    )
+    .expect("no hang");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{err:?}");
+}

@@ -100,34 +100,7 @@ fn a_stop_signal_is_named() {
     ] {
         let out = out_dir("endings", &format!("signal_{sig}"));
         // Paced at real time: a long flight the signal arrives in.
-        let mut child = Command::new(common::zulu())
-            .arg("fly")
-            .arg(config("nominal_iox2.toml"))
-            .arg("--out")
-            .arg(&out)
-            .args(["--set", "run.lockstep_speedup_max=1"])
-            .args(["--set", "run.progress_period_s=1"])
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-        let mut text = String::new();
-        // The first progress line: both processes fly.
-        for line in lines.by_ref() {
-            let line = line.unwrap();
-            text += &line;
-            text.push('\n');
-            if line.starts_with("zulu: t =") {
-                break;
-            }
-        }
-        // SAFETY: kill(2) on the child this test started.
-        unsafe { libc::kill(child.id() as libc::pid_t, sig) };
-        for line in lines {
-            text += &line.unwrap();
-            text.push('\n');
-        }
-        let status = child.wait().unwrap();
+        let (status, text) = signal_in_flight(&out, "1", |child| child.id() as i64, sig);
         assert_eq!(status.code(), Some(1), "{name}: {text}");
         assert!(
             text.contains("zulu: flight failed at t = ")
@@ -329,4 +302,125 @@ fn help_lists_every_exit_code() {
             "exit {code} ({what}) not in:\n{help}"
         );
     }
+}
+
+/// A process stopped by a stop signal that zulu did not send (someone's `kill`) ends its
+/// flight cleanly, but the run is `aborted` (exit 1), naming the process and the signal:
+/// never the outcome of a flight that ran to its end.
+#[test]
+fn a_process_stopped_from_outside_is_an_aborted_run_named() {
+    for (victim, sig, name) in [
+        ("plant", libc::SIGTERM, "SIGTERM"),
+        ("fsw", libc::SIGHUP, "SIGHUP"),
+        ("plant", libc::SIGINT, "SIGINT"),
+    ] {
+        let out = out_dir("endings", &format!("outside_{victim}_{sig}"));
+        // The child's pid, as zulu wrote it before the flight.
+        let pid_of = |_: &std::process::Child| {
+            let text = std::fs::read_to_string(out.join("pids.json")).unwrap();
+            let pids: serde_json::Value = serde_json::from_str(&text).unwrap();
+            pids[victim].as_i64().unwrap()
+        };
+        let (status, text) = signal_in_flight(&out, "5", pid_of, sig);
+        assert_eq!(status.code(), Some(1), "{victim} {name}: {text}");
+        assert!(
+            text.contains(&format!("{victim} was stopped by {name}"))
+                && text.contains("from outside zulu"),
+            "{victim} {name}: {text}"
+        );
+        let s = summary(&out);
+        assert_eq!(s["outcome"], "aborted", "{victim} {name}: {s}");
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
+/// A `run.prefix` that starts with `-` is a valid prefix and reaches the processes as one
+/// (never read as an option of theirs).
+#[test]
+fn a_prefix_that_looks_like_an_option_flies() {
+    let out = out_dir("endings", "dash_prefix");
+    let prefix = format!("-zulu-dash-{}", std::process::id());
+    let o = fly(
+        &config("nominal_iox2.toml"),
+        &out,
+        &[
+            format!("run.prefix=\"{prefix}\""),
+            "run.duration_s=2".into(),
+        ],
+    );
+    assert_short_flight(&o, &out);
+}
+
+/// A `ROS_DOMAIN_ID` that is no domain id is refused before any process starts (exit 2),
+/// when the run joins ROS 2; a run that does not is not concerned.
+#[test]
+fn a_bad_ros_domain_id_is_refused_before_the_processes_start() {
+    for bad in ["abc", "233", "-5"] {
+        let out = out_dir("endings", "bad_domain");
+        let o = Command::new(common::zulu())
+            .arg("fly")
+            .arg(config("nominal_ros2.toml"))
+            .arg("--out")
+            .arg(&out)
+            .args(["--set", "run.duration_s=1"])
+            .env("ROS_DOMAIN_ID", bad)
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("ROS_DOMAIN_ID") && err.contains(bad),
+            "{bad}: {err}"
+        );
+        assert!(!out.join("pids.json").exists(), "{bad}: nothing started");
+    }
+    let out = out_dir("endings", "bad_domain_iox2");
+    let o = Command::new(common::zulu())
+        .arg("fly")
+        .arg(config("nominal_iox2.toml"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "run.duration_s=1"])
+        .env("ROS_DOMAIN_ID", "abc")
+        .output()
+        .unwrap();
+    assert_short_flight(&o, &out);
+}
+
+/// Starts a nominal flight into `out` paced at `speedup`x, waits for its first progress line
+/// (both processes fly), sends `sig` to the pid `target` picks (zulu's or a child's), and
+/// reads the run to its end: its exit status and stderr.
+fn signal_in_flight(
+    out: &std::path::Path,
+    speedup: &str,
+    target: impl Fn(&std::process::Child) -> i64,
+    sig: libc::c_int,
+) -> (std::process::ExitStatus, String) {
+    let mut child = Command::new(common::zulu())
+        .arg("fly")
+        .arg(config("nominal_iox2.toml"))
+        .arg("--out")
+        .arg(out)
+        .args(["--set", &format!("run.lockstep_speedup_max={speedup}")])
+        .args(["--set", "run.progress_period_s=1"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+    let mut text = String::new();
+    for line in lines.by_ref() {
+        let line = line.unwrap();
+        text += &line;
+        text.push('\n');
+        if line.starts_with("zulu: t =") {
+            break;
+        }
+    }
+    // SAFETY: kill(2) on zulu, started here, or on a process it started (pid from pids.json).
+    unsafe { libc::kill(target(&child) as libc::pid_t, sig) };
+    for line in lines {
+        text += &line.unwrap();
+        text.push('\n');
+    }
+    (child.wait().unwrap(), text)
 }

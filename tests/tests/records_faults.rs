@@ -244,6 +244,15 @@ fn a_full_disk_ends_the_flight_with_its_cause_and_never_hangs() {
         stopped_t > 0.0 && stopped_t < 250.0,
         "stopped mid-flight, not at the end: {report}"
     );
+    // summary.json is whole or absent (then the report names it), never empty or cut short.
+    match std::fs::read_to_string(out.join("summary.json")) {
+        Ok(text) => {
+            let s: serde_json::Value = serde_json::from_str(&text)
+                .unwrap_or_else(|e| panic!("summary.json cut short ({e}): {text:?}"));
+            assert_eq!(s["outcome"], "aborted", "{s}");
+        }
+        Err(_) => assert!(err.contains("cannot write summary.json"), "{err}"),
+    }
 }
 
 /// A SIGKILLed plant loses at most about a flush period of its records: at 5x real time,

@@ -140,6 +140,7 @@ pub(crate) fn tear_down<N: BusNode, F: FlightComputer>(
     clock: &impl Clock,
 ) -> Result<FswStats, FswAppError> {
     cycle.stats.end_reason = end_reason;
+    cycle.stats.stop_signal = zulu_runtime::stop_signal();
     cycle.stats.last_frame_t_s = cycle.last_stamp.as_secs_f64();
     cycle.stats.peer_timeouts = cycle.watch.timeouts;
     cycle.stats.peer_recoveries = cycle.watch.recoveries;

@@ -67,7 +67,7 @@ const TABLES: [&str; 6] = ["run", "fsw", "plant", "timing", "ros2", "cores"];
 impl<F: FswSection, P: Section> LaunchConfig<F, P> {
     /// Reads `file`, applies the `--set KEY=VALUE` overrides in order, and checks everything.
     pub fn load(file: &Path, sets: &[String]) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+        let text = zulu_msgs::input_file::read_text(file).map_err(|source| ConfigError::Read {
             file: file.to_path_buf(),
             source,
         })?;

@@ -373,7 +373,9 @@ impl<'a, N: BusNode, M: PlantModel> PlantCycle<'a, N, M> {
         }
         if let Some(t_ins) = self.stats.insertion_time_s {
             if t >= t_ins + lc.coast_after_insertion_s - 1e-9 {
-                return Ok(Some(format!("orbit insertion at {t_ins:.2} s")));
+                // The FSW commanded cutoff; whether that is an orbit is the launcher's call
+                // (its outcome, from the state at cutoff), not the plant's.
+                return Ok(Some(format!("cutoff commanded at {t_ins:.2} s")));
             }
         }
         Ok(None)

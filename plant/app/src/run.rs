@@ -164,6 +164,7 @@ pub(crate) fn tear_down<N: BusNode, M: PlantModel>(
     let stats = &mut cycle.stats;
     stats.end_time_s = cycle.model.time_s();
     stats.end_reason = end_reason;
+    stats.stop_signal = zulu_runtime::stop_signal();
     stats.rejected_total = stats.rejected.total();
     stats.peer_timeouts = cycle.watch.timeouts;
     stats.peer_recoveries = cycle.watch.recoveries;

@@ -16,7 +16,7 @@ pub(crate) struct Row {
 
 /// The whole text of `path`; the error names it.
 pub(crate) fn read_text(path: &Path) -> Result<String, VehicleDataError> {
-    std::fs::read_to_string(path).map_err(|source| VehicleDataError::Io {
+    zulu_msgs::input_file::read_text(path).map_err(|source| VehicleDataError::Io {
         path: path.to_path_buf(),
         source,
     })

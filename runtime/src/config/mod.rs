@@ -76,16 +76,42 @@ pub fn bounded_echo(text: &str) -> String {
     bounded_to(text, MAX_ECHO_BYTES)
 }
 
-/// As [`bounded_echo`], up to `max` bytes.
+/// As [`bounded_echo`], up to `max` bytes of `text`, its control characters escaped (a
+/// newline as `\n`, ESC as `\u{1b}`): echoed input is one line and never drives a terminal.
 pub fn bounded_to(text: &str, max: usize) -> String {
     if text.len() <= max {
-        return text.to_string();
+        return escape_controls(text, true);
     }
     let mut cut = max;
     while !text.is_char_boundary(cut) {
         cut -= 1;
     }
-    format!("{}... ({} bytes)", &text[..cut], text.len())
+    format!(
+        "{}... ({} bytes)",
+        escape_controls(&text[..cut], true),
+        text.len()
+    )
+}
+
+/// `text` with its control characters escaped (`\u{1b}`, `\t`), so that a message holding
+/// someone's input cannot move the cursor, retitle or clear a terminal, or forge a log line.
+/// `newlines`: escape `\n` too (an echo of input); else kept (a message's own lines).
+pub fn escape_controls(text: &str, newlines: bool) -> String {
+    if !text
+        .chars()
+        .any(|c| c.is_control() && (newlines || c != '\n'))
+    {
+        return text.to_string();
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    for c in text.chars() {
+        if c.is_control() && (newlines || c != '\n') {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// `[process]`: what the launcher derives for a process from the whole launch config.
@@ -172,7 +198,7 @@ impl<S: Serialize + DeserializeOwned + Default> ProcessConfig<S> {
         table: &'static str,
         check: impl Fn(&S) -> Result<(), E>,
     ) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+        let text = zulu_msgs::input_file::read_text(file).map_err(|source| ConfigError::Read {
             file: file.to_path_buf(),
             source,
         })?;

@@ -449,9 +449,11 @@ impl CoresConfig {
 /// * an unpaced lockstep flight that publishes the ROS 2 monitoring topics (a ROS 2 bus, or
 ///   `[ros2] monitor`) publishes them at tens of thousands of samples a wall second, and a
 ///   live ROS 2 tool that falls behind loses samples for good (docs/ros2.md);
-/// * `run.lockstep_speedup_max` does nothing in real time.
+/// * `run.lockstep_speedup_max` does nothing in real time;
+/// * a lockstep watchdog shorter than [`SHORT_WATCHDOG_S`] can fire on a loaded machine.
 pub fn pacing_notes(run: &RunConfig, ros2: &Ros2Config) -> Vec<String> {
     let mut notes: Vec<String> = unpaced_watch_note(run, ros2).into_iter().collect();
+    notes.extend(short_watchdog_note(run));
     if run.mode == Mode::Realtime && run.lockstep_speedup_max != 0.0 {
         notes.push(format!(
             "zulu: note: run.lockstep_speedup_max = {} is ignored: a real-time flight runs at \
@@ -460,6 +462,26 @@ pub fn pacing_notes(run: &RunConfig, ros2: &Ros2Config) -> Vec<String> {
         ));
     }
     notes
+}
+
+/// A lockstep watchdog (`run.peer_timeout_frames` x `run.lockstep_frame_timeout_ms`) shorter
+/// than this (s) is noted: a loaded or virtual machine can hold a process off its CPU that long
+/// (tens of ms have been seen here), the peer then counts as lost and the FSW enters safe mode,
+/// and the flight is no longer the same on every run. Allowed (a test of peer loss wants it),
+/// never silent.
+pub const SHORT_WATCHDOG_S: f64 = 0.25;
+
+fn short_watchdog_note(run: &RunConfig) -> Option<String> {
+    let watchdog_s = f64::from(run.peer_timeout_frames) * run.lockstep_frame_timeout_ms * 1e-3;
+    (run.mode == Mode::Lockstep && watchdog_s < SHORT_WATCHDOG_S).then(|| {
+        format!(
+            "zulu: note: the lockstep watchdog run.peer_timeout_frames x \
+             run.lockstep_frame_timeout_ms is {:.0} ms: a loaded machine can pause a process \
+             that long, which its peer takes for a loss (safe mode), and the flight is then not \
+             reproducible; the default is 1500 ms",
+            watchdog_s * 1e3
+        )
+    })
 }
 
 fn unpaced_watch_note(run: &RunConfig, ros2: &Ros2Config) -> Option<String> {
@@ -476,6 +498,19 @@ fn unpaced_watch_note(run: &RunConfig, ros2: &Ros2Config) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_short_lockstep_watchdog_is_noted_and_the_default_is_not() {
+        let mut run = RunConfig::default();
+        assert!(short_watchdog_note(&run).is_none());
+        (run.peer_timeout_frames, run.lockstep_frame_timeout_ms) = (1, 20.0);
+        assert!(short_watchdog_note(&run).unwrap().contains("is 20 ms"));
+        run.mode = Mode::Realtime;
+        assert!(
+            short_watchdog_note(&run).is_none(),
+            "real time uses the frame period"
+        );
+    }
 
     #[test]
     fn the_watch_note_is_for_unpaced_lockstep_flights_with_monitoring_topics() {

@@ -99,12 +99,22 @@ impl RunPrefix {
         Path::new(ROOT_DIR)
     }
 
-    /// Deletes every file of this run in `/dev/shm` and under the iceoryx2 root directory.
-    /// Call it once all processes of the run have exited; returns how many were removed.
+    /// Deletes every file of this run in `/dev/shm` and under the iceoryx2 root directory,
+    /// but those that also start with a live run's longer prefix (theirs, not ours). Call it
+    /// once all processes of the run have exited; returns how many were removed.
     pub fn remove_files(&self) -> usize {
-        let mut removed = remove_prefixed(Path::new(SHM_DIR), &self.0, false);
-        removed += remove_prefixed(Self::root_dir(), &self.0, true);
-        removed
+        let live = live_prefixes();
+        self.files()
+            .iter()
+            .filter(|p| !shadowed(&self.0, &live, p))
+            .filter(|p| {
+                if p.is_dir() {
+                    std::fs::remove_dir_all(p).is_ok()
+                } else {
+                    std::fs::remove_file(p).is_ok()
+                }
+            })
+            .count()
     }
 
     /// Takes this prefix's run lock: `Busy` if a live run uses the prefix. Hold it from
@@ -115,10 +125,32 @@ impl RunPrefix {
             source,
         };
         std::fs::create_dir_all(LOCK_DIR).map_err(io)?;
-        crate::run_lock::RunLock::acquire(
+        let lock = crate::run_lock::RunLock::acquire(
             &Self::lock_path(&self.0),
             &format!("iceoryx2 prefix {}", self.0),
-        )
+        )?;
+        // iceoryx2 tells a run's files by their prefix alone: with two live prefixes one of
+        // which starts with the other, the shorter run's listing and clean-up would take the
+        // longer one's files for its own. Refused, whichever of the two came first.
+        let overlap = live_prefixes().into_iter().find(|other| {
+            other != &self.0 && (other.starts_with(&self.0) || self.0.starts_with(other.as_str()))
+        });
+        if let Some(other) = overlap {
+            drop(lock);
+            let path = Self::lock_path(&other);
+            let holder = std::fs::read_to_string(&path)
+                .ok()
+                .and_then(|t| t.trim().parse().ok());
+            return Err(crate::run_lock::LockError::Busy {
+                what: format!(
+                    "iceoryx2 prefix {} overlaps the prefix {other} of a live run, so it",
+                    self.0
+                ),
+                path,
+                holder,
+            });
+        }
+        Ok(lock)
     }
 
     fn lock_path(prefix: &str) -> PathBuf {
@@ -129,21 +161,7 @@ impl RunPrefix {
     /// unique prefix without a lock file whose launcher pid is gone. Files that also match a
     /// live run's longer prefix are left alone. Returns the prefixes cleaned.
     pub fn remove_stale_runs() -> Vec<String> {
-        let mut locked = Vec::new();
-        let mut live = Vec::new();
-        if let Ok(entries) = std::fs::read_dir(LOCK_DIR) {
-            for e in entries.flatten() {
-                let name = e.file_name().to_string_lossy().into_owned();
-                let Some(prefix) = name.strip_suffix(".lock") else {
-                    continue;
-                };
-                if crate::run_lock::RunLock::is_held(&e.path()) {
-                    live.push(prefix.to_string());
-                } else {
-                    locked.push(prefix.to_string());
-                }
-            }
-        }
+        let (live, locked) = lock_files();
         let mut dead = locked;
         let mut found = Vec::new();
         collect_unique_prefixes(Path::new(SHM_DIR), false, &mut found);
@@ -166,15 +184,7 @@ impl RunPrefix {
                 continue;
             };
             let run = RunPrefix(prefix.clone());
-            let shadowed = |p: &Path| {
-                let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
-                live.iter().any(|l| {
-                    l.len() > prefix.len()
-                        && l.starts_with(&prefix)
-                        && name.as_deref().is_some_and(|n| n.starts_with(l.as_str()))
-                })
-            };
-            for p in run.files().iter().filter(|p| !shadowed(p)) {
+            for p in run.files().iter().filter(|p| !shadowed(&prefix, &live, p)) {
                 let _ = if p.is_dir() {
                     std::fs::remove_dir_all(p)
                 } else {
@@ -194,6 +204,40 @@ impl RunPrefix {
         collect_prefixed(Self::root_dir(), &self.0, true, &mut out);
         out
     }
+}
+
+/// The prefixes of the lock files in [`LOCK_DIR`]: (held by a live run, held by nobody).
+fn lock_files() -> (Vec<String>, Vec<String>) {
+    let (mut live, mut free) = (Vec::new(), Vec::new());
+    if let Ok(entries) = std::fs::read_dir(LOCK_DIR) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let Some(prefix) = name.strip_suffix(".lock") else {
+                continue;
+            };
+            if crate::run_lock::RunLock::is_held(&e.path()) {
+                live.push(prefix.to_string());
+            } else {
+                free.push(prefix.to_string());
+            }
+        }
+    }
+    (live, free)
+}
+
+/// The prefixes of the live runs (their lock held; this process's own lock counts too).
+fn live_prefixes() -> Vec<String> {
+    lock_files().0
+}
+
+/// Whether the file `p`, which starts with `prefix`, is a live run's with a longer prefix.
+fn shadowed(prefix: &str, live: &[String], p: &Path) -> bool {
+    let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+    live.iter().any(|l| {
+        l.len() > prefix.len()
+            && l.starts_with(prefix)
+            && name.as_deref().is_some_and(|n| n.starts_with(l.as_str()))
+    })
 }
 
 /// `zulu_<pid>_<ns>_` at the start of `name` ([`RunPrefix::unique`]): the prefix and pid.
@@ -244,21 +288,6 @@ fn collect_prefixed(dir: &Path, prefix: &str, recurse: bool, out: &mut Vec<PathB
             collect_prefixed(&path, prefix, recurse, out);
         }
     }
-}
-
-fn remove_prefixed(dir: &Path, prefix: &str, recurse: bool) -> usize {
-    let mut found = Vec::new();
-    collect_prefixed(dir, prefix, recurse, &mut found);
-    found
-        .iter()
-        .filter(|p| {
-            if p.is_dir() {
-                std::fs::remove_dir_all(p).is_ok()
-            } else {
-                std::fs::remove_file(p).is_ok()
-            }
-        })
-        .count()
 }
 
 #[cfg(test)]
@@ -315,5 +344,37 @@ mod tests {
         ));
         drop(live_lock);
         live.remove_files();
+    }
+
+    /// Two live runs whose prefixes overlap (one starts with the other) are never both
+    /// started, whichever came first; a run's clean-up leaves a longer live prefix's files.
+    #[test]
+    fn overlapping_prefixes_are_refused_and_clean_up_keeps_the_longer_live_runs_files() {
+        let tag = std::process::id();
+        let short = RunPrefix::new(&format!("zuluovl{tag}")).unwrap();
+        let long = RunPrefix::new(&format!("zuluovl{tag}_long")).unwrap();
+        let long_lock = long.lock().unwrap();
+        let e = short.lock().unwrap_err().to_string();
+        assert!(
+            e.contains("overlaps the prefix") && e.contains(long.as_str()),
+            "{e}"
+        );
+        drop(long_lock);
+        let short_lock = short.lock().unwrap();
+        let e = long.lock().unwrap_err().to_string();
+        assert!(e.contains(short.as_str()), "{e}");
+        drop(short_lock);
+
+        // The short run ends while the long one (started when the short was gone) flies.
+        let long_lock = long.lock().unwrap();
+        let long_file = Path::new(SHM_DIR).join(format!("{}_seg", long.as_str()));
+        let short_file = Path::new(SHM_DIR).join(format!("{}_seg", short.as_str()));
+        for f in [&long_file, &short_file] {
+            std::fs::write(f, b"x").unwrap();
+        }
+        assert_eq!(short.remove_files(), 1);
+        assert!(!short_file.exists() && long_file.exists());
+        drop(long_lock);
+        assert_eq!(long.remove_files(), 1);
     }
 }
