@@ -115,6 +115,18 @@ fn a_dir_that_does_not_load_is_refused_naming_key_and_file() {
         &refuse("[plant]\nvehicle_dir = \"vehicle2\"\n"),
         &["vehicle_dir", "propulsion.toml", "isp_s"],
     );
+    // Every file loads, but the data make no vehicle the plant can fly (a release mass below
+    // the masses it jettisons): refused here too, not by a plant that fails after the start.
+    copy_data("plant/data", &d.join("vehicle3"));
+    edit(
+        &d.join("vehicle3/vehicle.toml"),
+        "mass_slug = 12800.0",
+        "mass_slug = 1e-300",
+    );
+    has(
+        &refuse("[plant]\nvehicle_dir = \"vehicle3\"\n"),
+        &["plant.vehicle_dir", "vehicle3"],
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

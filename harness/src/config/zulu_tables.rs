@@ -54,17 +54,31 @@ impl Section for zulu_plant::PlantConfig {
             )
         };
         self.validate().map_err(plant_key)?;
-        if self.vehicle_dir.as_os_str().is_empty() {
-            return Ok(());
-        }
-        match self.vehicle_data() {
-            Ok(_) => Ok(()),
-            Err(zulu_plant::PlantError::Config(e)) => Err(plant_key(e)),
-            Err(other) => Err(CheckError::new(
+        let dir_key = |e: &dyn std::fmt::Display| {
+            CheckError::new(
                 "plant.vehicle_dir",
                 format!("\"{}\"", self.vehicle_dir.display()),
-                &other.to_string(),
-            )),
+                &e.to_string(),
+            )
+        };
+        let data = match self.vehicle_data() {
+            Ok(d) => d,
+            Err(zulu_plant::PlantError::Config(e)) => return Err(plant_key(e)),
+            Err(other) => return Err(dir_key(&other)),
+        };
+        // The model the plant will fly, built here as the plant builds it at start: a data
+        // set that loads but makes no vehicle (a release mass below the masses it jettisons)
+        // or a config the model refuses is a refused config (exit 2), not a plant that fails
+        // after the run has started. The model does not depend on the frame length.
+        match zulu_plant::from_vehicle_data::vehicle_model(&data)
+            .and_then(|v| zulu_plant::Model::new(v, self.clone()))
+        {
+            Ok(_) => Ok(()),
+            Err(zulu_plant::PlantError::Config(e)) => Err(plant_key(e)),
+            Err(e) if self.vehicle_dir.as_os_str().is_empty() => {
+                Err(CheckError::new("plant", "(the embedded vehicle data)", &e.to_string()))
+            }
+            Err(e) => Err(dir_key(&e)),
         }
     }
     fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
