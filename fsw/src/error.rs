@@ -34,6 +34,14 @@ pub enum FswError {
     /// of the files, or a file does not load (`reason` names the file).
     #[error("fsw config: key `params_dir` = \"{}\": {reason}", dir.display())]
     ParamsDir { dir: PathBuf, reason: String },
+    /// A constant of `fsw_params.toml` outside its allowed range (or events out of order).
+    #[error("fsw: {}: key `{key}` = {value} is outside the allowed range {allowed}", path.display())]
+    Constant {
+        path: PathBuf,
+        key: &'static str,
+        value: String,
+        allowed: String,
+    },
     #[error("fsw parameters: `{key}` = {value} is invalid: {reason}")]
     Param {
         key: &'static str,

@@ -146,7 +146,7 @@ impl FswParams {
             path: origin.to_path_buf(),
             reason: e.to_string(),
         })?;
-        c.check()?;
+        c.check_file(origin)?;
         Ok(c)
     }
 

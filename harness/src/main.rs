@@ -15,8 +15,9 @@ Exit codes (summary.json `outcome`; harness/README.md, \"Outcomes\"):
   0  orbit: the FSW commanded cutoff and the perigee at cutoff is at or above
      run.orbit_perigee_floor_km (default 150 km); also --help and --version
   1  aborted: the flight failed or could not start: plant or fsw failed, was killed or
-     was stopped by a signal from outside zulu, Ctrl-C or another stop signal, a timing budget broken, a record, stats file or output
-     missing, unwritable or not pairing up (stderr names it)
+     was stopped by a signal from outside zulu, Ctrl-C or another stop signal, a timing
+     budget broken, a record, stats file or output missing, unwritable or not pairing up
+     (stderr names it)
   2  the config was refused (unknown key, wrong type, out-of-range value, a params_dir or
      vehicle_dir that does not load), or the command line is wrong
   3  suborbital: cutoff commanded, the perigee at cutoff below run.orbit_perigee_floor_km

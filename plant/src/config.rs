@@ -102,7 +102,7 @@ pub struct TurbulenceConfig {
     /// Turbulence fades linearly to zero between `ceiling_ft - 20000` and this altitude.
     /// Allowed [20000, 500000]; default 80000.
     pub ceiling_ft: f64,
-    /// Generator seed.
+    /// Generator seed, 0..=9223372036854775807 (a TOML integer is 64-bit signed).
     pub seed: u64,
 }
 
@@ -164,6 +164,7 @@ impl Default for DispersionConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct SensorConfig {
     pub enabled: bool,
+    /// Generator seed, 0..=9223372036854775807 (a TOML integer is 64-bit signed).
     pub seed: u64,
     /// Rate-gyro noise and bias sigma (rad/s). Allowed [0, 0.1].
     pub gyro_noise_rad_s: f64,

@@ -208,6 +208,32 @@ fn set_overrides_take_the_same_keys_and_checks() {
         &["--set duration_s=3", "TABLE.KEY"],
     );
     has(&refuse(&text, &["run.duration_s"]), &["KEY=VALUE"]);
+    // An unknown table is the argument's fault, not the file's.
+    let e = refuse(&text, &["zzz.a=1"]);
+    has(
+        &e,
+        &["--set zzz.a=1", "unknown table `zzz`", "run, fsw, plant"],
+    );
+    assert!(!e.contains("nominal_iox2.toml"), "{e}");
+    // A number TOML cannot hold is named as such, not read as a string of the wrong type.
+    for big in [
+        "99999999999999999999",
+        "-9223372036854775809",
+        "1_000_000_000_000_000_000_000",
+    ] {
+        let arg = format!("plant.sensors.seed={big}");
+        has(
+            &refuse(&text, &[&arg]),
+            &["--set plant.sensors.seed", "64-bit signed"],
+        );
+    }
+    let c = ZuluConfig::parse(
+        &text,
+        file,
+        &["plant.sensors.seed=9223372036854775807".into()],
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.plant.sensors.seed, i64::MAX as u64);
 }
 
 #[test]

@@ -216,6 +216,14 @@ fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> 
     if parts.len() < 2 || parts.iter().any(|p| p.is_empty()) {
         return Err(set_err("KEY must be TABLE.KEY, e.g. run.duration_s"));
     }
+    // The table is checked here, not with the file's: an unknown one is the argument's fault.
+    if !TABLES.contains(&parts[0]) {
+        return Err(set_err(&format!(
+            "unknown table `{}`; allowed tables: {}",
+            zulu_runtime::config::bounded_echo(parts[0]),
+            TABLES.join(", ")
+        )));
+    }
     // One value and nothing else: `v = <raw>` must parse to the single key `v` (text after
     // the value, as `20 x = 1`, is refused rather than added or dropped).
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
@@ -225,6 +233,20 @@ fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> 
         Ok(_) => return Err(set_err("VALUE must be one TOML value")),
         Err(_) => {
             let word = raw.trim();
+            // A number TOML cannot hold (an integer beyond 64-bit signed) is not a bare word:
+            // read as a string it would be blamed on the key's type.
+            let numeric = word
+                .trim_start_matches(['+', '-'])
+                .starts_with(|c: char| c.is_ascii_digit())
+                && word
+                    .chars()
+                    .all(|c| c.is_ascii_digit() || "+-._eE".contains(c));
+            if numeric {
+                return Err(set_err(
+                    "VALUE is not a number TOML can hold (an integer is 64-bit signed: \
+                     -9223372036854775808..=9223372036854775807; a float is finite)",
+                ));
+            }
             // A bare word is a string (`run.transport=ros2`); anything TOML-like is not.
             let bare = !word.is_empty()
                 && word

@@ -75,9 +75,11 @@ impl Section for zulu_plant::PlantConfig {
         {
             Ok(_) => Ok(()),
             Err(zulu_plant::PlantError::Config(e)) => Err(plant_key(e)),
-            Err(e) if self.vehicle_dir.as_os_str().is_empty() => {
-                Err(CheckError::new("plant", "(the embedded vehicle data)", &e.to_string()))
-            }
+            Err(e) if self.vehicle_dir.as_os_str().is_empty() => Err(CheckError::new(
+                "plant",
+                "(the embedded vehicle data)",
+                &e.to_string(),
+            )),
             Err(e) => Err(dir_key(&e)),
         }
     }

@@ -321,14 +321,52 @@ pub(crate) fn read_toml<T: serde::de::DeserializeOwned>(
 }
 
 /// A TOML file's text (`path` names it in errors) as `T`.
+///
+/// Every number in a vehicle file is a physical quantity: `nan` and `inf` (valid TOML) are
+/// refused here, naming the key, before any range check sees them, so a key without a range of
+/// its own (a station, an offset) cannot carry one into the model.
 fn parse_toml<T: serde::de::DeserializeOwned>(
     path: &Path,
     text: &str,
 ) -> Result<T, VehicleDataError> {
-    toml::from_str(text).map_err(|e| VehicleDataError::Toml {
+    let toml_error = |e: toml::de::Error| VehicleDataError::Toml {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })
+    };
+    let doc: toml::Table = toml::from_str(text).map_err(toml_error)?;
+    if let Some(key) = first_non_finite(&doc) {
+        return Err(VehicleDataError::invalid(
+            path,
+            key,
+            "must be a finite number (nan and inf are refused)",
+        ));
+    }
+    toml::from_str(text).map_err(toml_error)
+}
+
+/// The dotted key (`stage[1].engine[0].gimbal_x_ft`) of the first `nan` or `inf` in `table`.
+fn first_non_finite(table: &toml::Table) -> Option<String> {
+    fn walk(value: &toml::Value, key: String) -> Option<String> {
+        match value {
+            toml::Value::Float(v) if !v.is_finite() => Some(key),
+            toml::Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(v, format!("{key}[{i}]"))),
+            toml::Value::Table(t) => t.iter().find_map(|(k, v)| {
+                walk(
+                    v,
+                    if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    },
+                )
+            }),
+            _ => None,
+        }
+    }
+    walk(&toml::Value::Table(table.clone()), String::new())
 }
 
 fn validate_vehicle(vf: &config::VehicleFile, path: &Path) -> Result<(), VehicleDataError> {

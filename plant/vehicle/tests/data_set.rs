@@ -221,3 +221,50 @@ fn a_vehicle_dir_replaces_the_embedded_set_and_is_checked() {
     assert!(e.contains("thrust_stage3.csv"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `nan` and `inf` are valid TOML; in a vehicle file they are refused naming the file and the
+/// key, also for keys that have no range check of their own (stations, release angles).
+#[test]
+fn a_non_finite_number_anywhere_in_a_vehicle_file_is_refused_naming_its_key() {
+    let src = data_dir();
+    let cases = [
+        (
+            "vehicle.toml",
+            "mrc_ft = [-228.19, 0.0, 0.0]",
+            "mrc_ft = [-228.19, nan, 0.0]",
+            "geometry.mrc_ft[1]",
+        ),
+        (
+            "vehicle.toml",
+            "lon_deg = 0.0 ",
+            "lon_deg = -inf ",
+            "release.lon_deg",
+        ),
+        (
+            "vehicle.toml",
+            "location_ft = [-120.0, 4.0, 0.0]",
+            "location_ft = [inf, 4.0, 0.0]",
+            "rcs[1].location_ft[0]",
+        ),
+    ];
+    for (n, (file, from, to, key)) in cases.into_iter().enumerate() {
+        let d =
+            std::env::temp_dir().join(format!("zulu_vehicle_nonfinite_{n}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        for e in std::fs::read_dir(&src).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, d.join(p.file_name().unwrap())).unwrap();
+        }
+        let text = std::fs::read_to_string(d.join(file)).unwrap();
+        let changed = text.replacen(from, to, 1);
+        assert_ne!(changed, text, "{file} has `{from}`");
+        std::fs::write(d.join(file), changed).unwrap();
+        let err = VehicleData::load_dir(&d).unwrap_err().to_string();
+        assert!(
+            err.contains(file) && err.contains(key) && err.contains("finite"),
+            "{to}: {err}"
+        );
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}
