@@ -394,7 +394,8 @@ def test_each_process_is_one_node_in_the_graph(watched_flight):
     """/zulu/fsw and /zulu/plant were there, and never twice (one node per process: on a ROS 2
     bus the monitoring shares the bus node)."""
     seen = [s for s in watched_flight.nodes_seen if ("fsw", "/zulu") in s]
-    assert seen, watched_flight.nodes_seen[-3:]
+    assert seen, (f"{len(watched_flight.nodes_seen)} graph samples, the last: "
+                  f"{watched_flight.nodes_seen[-3:]}; publishers: {watched_flight.publishers_seen}")
     assert any(("plant", "/zulu") in s for s in seen), seen[-1]
     for sample in watched_flight.nodes_seen:
         zulu_nodes = [n for n in sample if n[1] == "/zulu"]
