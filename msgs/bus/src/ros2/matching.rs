@@ -23,7 +23,6 @@ use ros2_client::dds::rustdds::{
     DomainParticipant, DomainParticipantStatusEvent, StatusEvented, GUID,
 };
 use ros2_client::dds::Subscription;
-use ros2_client::entities_info::ParticipantEntitiesInfo;
 use ros2_client::gid::Gid;
 use serde::Deserialize;
 
@@ -51,24 +50,6 @@ pub(crate) type NodeRef = (&'static str, &'static str);
 
 /// How often the thread checks whether its node is gone (it wakes at once on events).
 pub(crate) const POLL_PERIOD: Duration = Duration::from_millis(100);
-
-/// How often the thread publishes its participant's nodes on `ros_discovery_info` again.
-///
-/// ros2-client publishes them only when an endpoint is created (transient-local, depth 1), and
-/// a ROS 2 tool relies on the late-joiner repair of that one sample. On a loaded machine that
-/// repair was seen to fail: an rclpy node that was up before the flight never listed
-/// `/zulu/fsw` in 18 s of flight (1 flight in 3 with two CPU hogs), though it received every
-/// topic. A fresh sample every second from a second writer of our own is live data to every
-/// matched reader, so the graph shows the node within about a second whatever became of the
-/// first one. Cost: one sample of a few hundred bytes a second, off the real-time path.
-pub(crate) const ANNOUNCE_PERIOD: Duration = Duration::from_secs(1);
-
-/// What the thread re-announces ([`ANNOUNCE_PERIOD`]): the participant's node list, read from
-/// its context at each announcement, and the writer it goes out on.
-pub(crate) struct Announcer {
-    pub(crate) context: ros2_client::dds::Context,
-    pub(crate) writer: ros2_client::dds::Publisher<ParticipantEntitiesInfo>,
-}
 
 /// See [`Matches::pin_facts`].
 pub(crate) struct PinFacts {
@@ -200,7 +181,6 @@ impl Matches {
 pub(crate) fn track(
     participant: &DomainParticipant,
     mut discovery: Subscription<ParticipantInfo>,
-    announcer: Announcer,
 ) -> std::io::Result<Arc<Matches>> {
     let matches = Arc::new(Matches::default());
     let weak: Weak<Matches> = Arc::downgrade(&matches);
@@ -217,19 +197,10 @@ pub(crate) fn track(
         .name("zulu-ros2-match".into())
         .spawn(move || {
             let mut events = Events::with_capacity(16);
-            let mut announced = std::time::Instant::now();
             loop {
                 // An interrupted poll just means "look again".
                 let _ = poll.poll(&mut events, Some(POLL_PERIOD));
                 let Some(matches) = weak.upgrade() else { break };
-                if announced.elapsed() >= ANNOUNCE_PERIOD {
-                    announced = std::time::Instant::now();
-                    // A failed announcement only delays a tool's view of the graph until the
-                    // next one; the bus does not depend on it.
-                    let _ = announcer
-                        .writer
-                        .publish(announcer.context.participant_entities_info());
-                }
                 // Identities first: a match event may name a writer declared in the same burst.
                 while let Ok(Some((info, _))) = discovery.take() {
                     matches.apply_discovery(info);

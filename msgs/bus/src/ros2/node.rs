@@ -80,21 +80,7 @@ impl Ros2Node {
         let discovery = node
             .create_subscription::<ParticipantInfo>(&discovery_topic, None)
             .map_err(|e| open_err(format!("ros_discovery_info reader: {e}")))?;
-        // The writer that re-announces this participant's nodes (matching::ANNOUNCE_PERIOD),
-        // with the QoS of ros2-client's own ros_discovery_info writer. Created by the node, so
-        // the graph lists it under `/zulu/<node_name>`.
-        let announce_qos = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::Fail)
-            .durability(Durability::TransientLocal)
-            .history(History::KeepLast { depth: 1 });
-        let announce_writer = node
-            .create_publisher(&discovery_topic, Some(announce_qos))
-            .map_err(|e| open_err(format!("ros_discovery_info writer: {e}")))?;
-        let announcer = matching::Announcer {
-            context: context.clone(),
-            writer: announce_writer,
-        };
-        let matches = matching::track(&context.domain_participant(), discovery, announcer)
+        let matches = matching::track(&context.domain_participant(), discovery)
             .map_err(|e| open_err(format!("match-tracking thread: {e}")))?;
         let qos = bus_qos(config.publish_max_block);
         Ok(Self {
