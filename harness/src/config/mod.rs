@@ -244,7 +244,8 @@ fn apply_set(table: &mut toml::Table, arg: &str) -> Result<String, ConfigError> 
             if numeric {
                 return Err(set_err(
                     "VALUE is not a number TOML can hold (an integer is 64-bit signed: \
-                     -9223372036854775808..=9223372036854775807; a float is finite)",
+                     -9223372036854775808..=9223372036854775807; a float is finite; \
+                     quote a string: KEY='text')",
                 ));
             }
             // A bare word is a string (`run.transport=ros2`); anything TOML-like is not.
