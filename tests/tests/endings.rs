@@ -355,17 +355,20 @@ fn a_prefix_that_looks_like_an_option_flies() {
 /// when the run joins ROS 2; a run that does not is not concerned.
 #[test]
 fn a_bad_ros_domain_id_is_refused_before_the_processes_start() {
+    let fly_with_domain = |cfg: &str, domain_id: &str, out: &std::path::Path| {
+        Command::new(common::zulu())
+            .arg("fly")
+            .arg(config(cfg))
+            .arg("--out")
+            .arg(out)
+            .args(["--set", "run.duration_s=1"])
+            .env("ROS_DOMAIN_ID", domain_id)
+            .output()
+            .unwrap()
+    };
     for bad in ["abc", "233", "-5"] {
         let out = out_dir("endings", "bad_domain");
-        let o = Command::new(common::zulu())
-            .arg("fly")
-            .arg(config("nominal_ros2.toml"))
-            .arg("--out")
-            .arg(&out)
-            .args(["--set", "run.duration_s=1"])
-            .env("ROS_DOMAIN_ID", bad)
-            .output()
-            .unwrap();
+        let o = fly_with_domain("nominal_ros2.toml", bad, &out);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
         assert!(
@@ -375,15 +378,7 @@ fn a_bad_ros_domain_id_is_refused_before_the_processes_start() {
         assert!(!out.join("pids.json").exists(), "{bad}: nothing started");
     }
     let out = out_dir("endings", "bad_domain_iox2");
-    let o = Command::new(common::zulu())
-        .arg("fly")
-        .arg(config("nominal_iox2.toml"))
-        .arg("--out")
-        .arg(&out)
-        .args(["--set", "run.duration_s=1"])
-        .env("ROS_DOMAIN_ID", "abc")
-        .output()
-        .unwrap();
+    let o = fly_with_domain("nominal_iox2.toml", "abc", &out);
     assert_short_flight(&o, &out);
 }
 

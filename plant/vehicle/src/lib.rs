@@ -353,20 +353,11 @@ fn first_non_finite(table: &toml::Table) -> Option<String> {
                 .iter()
                 .enumerate()
                 .find_map(|(i, v)| walk(v, format!("{key}[{i}]"))),
-            toml::Value::Table(t) => t.iter().find_map(|(k, v)| {
-                walk(
-                    v,
-                    if key.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{key}.{k}")
-                    },
-                )
-            }),
+            toml::Value::Table(t) => t.iter().find_map(|(k, v)| walk(v, format!("{key}.{k}"))),
             _ => None,
         }
     }
-    walk(&toml::Value::Table(table.clone()), String::new())
+    table.iter().find_map(|(k, v)| walk(v, k.clone()))
 }
 
 fn validate_vehicle(vf: &config::VehicleFile, path: &Path) -> Result<(), VehicleDataError> {

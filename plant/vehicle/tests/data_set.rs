@@ -226,7 +226,6 @@ fn a_vehicle_dir_replaces_the_embedded_set_and_is_checked() {
 /// key, also for keys that have no range check of their own (stations, release angles).
 #[test]
 fn a_non_finite_number_anywhere_in_a_vehicle_file_is_refused_naming_its_key() {
-    let src = data_dir();
     let cases = [
         (
             "vehicle.toml",
@@ -248,18 +247,8 @@ fn a_non_finite_number_anywhere_in_a_vehicle_file_is_refused_naming_its_key() {
         ),
     ];
     for (n, (file, from, to, key)) in cases.into_iter().enumerate() {
-        let d =
-            std::env::temp_dir().join(format!("zulu_vehicle_nonfinite_{n}_{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        for e in std::fs::read_dir(&src).unwrap() {
-            let p = e.unwrap().path();
-            std::fs::copy(&p, d.join(p.file_name().unwrap())).unwrap();
-        }
-        let text = std::fs::read_to_string(d.join(file)).unwrap();
-        let changed = text.replacen(from, to, 1);
-        assert_ne!(changed, text, "{file} has `{from}`");
-        std::fs::write(d.join(file), changed).unwrap();
+        let d = tmp_dir(&format!("nonfinite_{n}"));
+        edit(&d, file, from, to);
         let err = VehicleData::load_dir(&d).unwrap_err().to_string();
         assert!(
             err.contains(file) && err.contains(key) && err.contains("finite"),
