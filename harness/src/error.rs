@@ -307,3 +307,94 @@ pub(crate) fn join<T: std::fmt::Display>(items: &[T]) -> String {
         .collect::<Vec<_>>()
         .join("; ")
 }
+
+/// `zulu campaign` and `zulu campaign merge`: a spec refused, a flight's config out of range,
+/// or the campaign's own files.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    #[error("{}: cannot read: {source}", file.display())]
+    SpecRead {
+        file: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: {message}", file.display())]
+    SpecParse { file: PathBuf, message: String },
+    #[error("{}: key `{key}` = {value}: allowed {allowed}", file.display())]
+    SpecRange {
+        file: PathBuf,
+        key: String,
+        value: String,
+        allowed: String,
+    },
+    #[error("{}: {at} = {key:?}: {reason}", file.display())]
+    SpecKey {
+        file: PathBuf,
+        at: String,
+        key: String,
+        reason: String,
+    },
+    #[error("base config: {0}")]
+    Base(#[source] Box<zulu_runtime::config::ConfigError>),
+    #[error("flight {flight} ({inputs}): {source}; narrow or clip the distribution (min, max)")]
+    FlightConfig {
+        flight: u64,
+        inputs: String,
+        #[source]
+        source: Box<zulu_runtime::config::ConfigError>,
+    },
+    #[error("--shard {arg:?}: expected I/N with 0 <= I < N <= 1000000 (flights whose index modulo N is I)")]
+    Shard { arg: String },
+    #[error("the resolved base config does not read back: {0}")]
+    BaseReparse(#[source] toml::de::Error),
+    #[error("flight {flight}: its config is not serialisable: {source}")]
+    FlightSerialise {
+        flight: u64,
+        #[source]
+        source: toml::ser::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    Json {
+        path: PathBuf,
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A resumed or merged directory holds another campaign's flights.
+    #[error("{}: {what} differs from this campaign's: not the same campaign (use a new --out directory)", dir.display())]
+    OtherCampaign { dir: PathBuf, what: &'static str },
+    #[error("{}: not a campaign directory (no campaign_spec.toml)", dir.display())]
+    NotCampaign { dir: PathBuf },
+    #[error("flight {flight}: the directories disagree on its result ({} and {})", a.display(), b.display())]
+    MergeConflict { flight: u64, a: PathBuf, b: PathBuf },
+    #[error("cannot start the async runtime: {0}")]
+    Runtime(#[source] std::io::Error),
+    #[error("cannot find the zulu binary to run flights: {0}")]
+    Exe(#[source] std::io::Error),
+    #[error("{0}")]
+    Figures(#[from] PlotError),
+    #[error("the base config's vehicle data set: {0}")]
+    Vehicle(#[source] Box<zulu_vehicle::VehicleDataError>),
+}
+
+impl CampaignError {
+    /// 2 for a refused spec (or its base config, or a draw out of range), 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::SpecRead { .. }
+            | Self::SpecParse { .. }
+            | Self::SpecRange { .. }
+            | Self::SpecKey { .. }
+            | Self::Base(_)
+            | Self::FlightConfig { .. }
+            | Self::Shard { .. }
+            | Self::Vehicle(_) => 2,
+            _ => 1,
+        }
+    }
+}

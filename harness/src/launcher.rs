@@ -303,6 +303,40 @@ pub fn set_outcome(summary: &mut serde_json::Value, outcome: Outcome) {
     summary["completed"] = serde_json::json!(outcome == Outcome::Orbit);
 }
 
+/// `summary.json` `faults`: each scripted fault with its window and whether the flight
+/// reached it (`applied`: the flight lasted past its start; `active_until_s`: where it stopped
+/// acting, the flight's end at the latest), and what the FSW detected: the sensor frames it
+/// rejected (by cause in `rejections`), its safe-mode cycles and entries.
+pub fn faults_json(
+    injected: &[crate::config::InjectedFault],
+    facts: &crate::flight::merge::FlightFacts,
+    peer_loss_entries: u64,
+) -> serde_json::Value {
+    let end = facts.final_t_s;
+    let list: Vec<serde_json::Value> = injected
+        .iter()
+        .map(|f| {
+            let applied = f.start_s <= end;
+            serde_json::json!({
+                "kind": f.kind,
+                "target": f.target,
+                "start_s": f.start_s,
+                "end_s": f.end_s,
+                "applied": applied,
+                "active_until_s": applied.then(|| f.end_s.map_or(end, |e| e.min(end))),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "injected": list,
+        "fsw_detected": {
+            "rejected_frames": facts.fsw_rejected_frames,
+            "safe_mode_cycles": facts.safe_mode_cycles,
+            "peer_loss_safe_mode_entries": peer_loss_entries,
+        },
+    })
+}
+
 /// Where the `plant` and `fsw` executables are: next to the running `zulu`.
 pub fn sibling_binary(name: &str) -> Result<PathBuf, BinaryError> {
     let exe = std::env::current_exe().map_err(BinaryError::CurrentExe)?;
@@ -531,10 +565,32 @@ fn signal(child: &Child, sig: libc::c_int) {
 }
 
 /// Flies `config` with `sets` overrides; outputs go to `out` (default `runs/<config stem>`).
+/// Which of the derived outputs `zulu fly` writes (`--outputs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Outputs {
+    /// Everything: flight.csv, summary.json, the CSV records, flight.mcap, plots, envelope.
+    #[default]
+    Full,
+    /// No flight.mcap and no plots (a campaign's flights: the records stay, the envelope is
+    /// evaluated). The flight is the same bit for bit.
+    Lean,
+}
+
+/// Flies `config` with every output ([`fly_with`], [`Outputs::Full`]).
 pub fn fly<F: FswSection, P: Section>(
     config: &Path,
     out: Option<&Path>,
     sets: &[String],
+) -> Result<FlyReport, FlyError> {
+    fly_with::<F, P>(config, out, sets, Outputs::Full)
+}
+
+/// Flies `config` (with the `--set` overrides `sets`) into `out`, writing `outputs`.
+pub fn fly_with<F: FswSection, P: Section>(
+    config: &Path,
+    out: Option<&Path>,
+    sets: &[String],
+    outputs: Outputs,
 ) -> Result<FlyReport, FlyError> {
     let cfg = LaunchConfig::<F, P>::load(config, sets)?;
     let stem = config
@@ -845,7 +901,7 @@ pub fn fly<F: FswSection, P: Section>(
     // flight.mcap needs only the binary record files (their messages are the ROS 2 bytes):
     // written on its own thread from here on, beside the CSV conversion, the merge, the
     // summary and the plots.
-    let mcap = crate::output::McapJob::start(&out);
+    let mcap = (outputs == Outputs::Full).then(|| crate::output::McapJob::start(&out));
     // The processes recorded binary CDR messages: their CSV record files are made here, one
     // thread per file, before anything reads them.
     let tables = match crate::record_csv::convert_run_records(&out) {
@@ -969,6 +1025,7 @@ pub fn fly<F: FswSection, P: Section>(
     let (losses, rejections) = loss_counters(plant_stats.as_ref(), fsw_stats.as_ref(), &facts);
     summary["losses"] = losses;
     summary["rejections"] = rejections;
+    summary["faults"] = faults_json(&cfg.plant.injected_faults(), &facts, safe_entries);
     if let Err(e) = write_summary(&out, &summary) {
         problems.push(Problem::Summary(e));
     }

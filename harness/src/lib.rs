@@ -4,6 +4,7 @@
 //!
 //! The processes do not depend on this crate: they share the runtime (`zulu_runtime`) with it.
 
+pub mod campaign;
 pub mod config;
 pub mod error;
 pub mod exit_watch;

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use zulu_harness::campaign::{self, CampaignEnd};
+use zulu_harness::error::CampaignError;
 use zulu_harness::flight::outcome::{Outcome, OutcomeFacts};
-use zulu_harness::launcher::fly;
+use zulu_harness::launcher::{fly_with, Outputs};
 use zulu_runtime::config::escape_controls;
 
 /// Every exit status `zulu` gives (`main` below, `Outcome::exit_code` and `FlyError`; 2 also
@@ -52,17 +54,111 @@ enum Cmd {
         /// Override one key, e.g. --set run.duration_s=20 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Which outputs to write: full, or lean (no flight.mcap, no plots; the flight is the
+        /// same bit for bit).
+        #[arg(long, value_enum, default_value_t = Outputs::Full)]
+        outputs: Outputs,
+    },
+    /// Fly a Monte Carlo campaign (docs/campaigns.md): a base launch config and per key a
+    /// distribution, N flights, a report (campaign.json, campaign.md, figures/). Resumes an
+    /// interrupted campaign in the same --out. Exit: 0 every flight reported and every
+    /// criterion met, 1 interrupted or failed, 2 spec refused, 7 a criterion not met.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+    Campaign {
+        #[command(subcommand)]
+        merge: Option<CampaignCmd>,
+        /// Campaign spec (TOML), e.g. launch_configs/campaigns/dispersed.toml.
+        #[arg(required = true)]
+        spec: Option<PathBuf>,
+        /// Campaign directory (default: runs/campaign_<spec name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Flights of the campaign (overrides the spec's `flights`; flight i is the same
+        /// flight whatever the count).
+        #[arg(long)]
+        flights: Option<u64>,
+        /// Fly only the flights whose index modulo N is I (0 <= I < N), for a cluster's job
+        /// array; `zulu campaign merge` joins the shards' directories.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Flights at once (default: the spec's `concurrency`, else one per CPU).
+        #[arg(long, short = 'j', default_value_t = 0)]
+        jobs: usize,
+        /// Keep every flight's full records (default: only flights that failed to run keep
+        /// them; the re-fly command in a flight's result.json makes them again).
+        #[arg(long)]
+        keep_records: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum CampaignCmd {
+    /// Merge shard directories of one campaign into one directory and one report.
+    Merge {
+        /// The shards' campaign directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The merged campaign directory.
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Fly { config, out, sets } => {
-            match fly::<zulu_fsw::FswConfig, zulu_plant::PlantConfig>(
+        Cmd::Campaign {
+            merge: Some(CampaignCmd::Merge { dirs, out }),
+            ..
+        } => campaign_end(campaign::merge(&dirs, &out)),
+        Cmd::Campaign {
+            merge: None,
+            spec,
+            out,
+            flights,
+            shard,
+            jobs,
+            keep_records,
+        } => {
+            let Some(spec) = spec else {
+                eprintln!("zulu campaign: a spec file is required");
+                return ExitCode::from(2);
+            };
+            let shard = match shard.as_deref().map(campaign::plan::Shard::parse) {
+                None => campaign::plan::Shard::WHOLE,
+                Some(Ok(s)) => s,
+                Some(Err(e)) => {
+                    eprintln!("zulu campaign: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let out = out.unwrap_or_else(|| {
+                let stem = spec
+                    .file_stem()
+                    .map_or("campaign".into(), |s| s.to_string_lossy());
+                PathBuf::from("runs").join(format!("campaign_{stem}"))
+            });
+            let opts = campaign::RunOptions {
+                flights,
+                shard,
+                keep_records,
+                jobs,
+            };
+            campaign_end(
+                campaign::run::<zulu_fsw::FswConfig, zulu_plant::PlantConfig>(&spec, &out, &opts),
+            )
+        }
+        Cmd::Fly {
+            config,
+            out,
+            sets,
+            outputs,
+        } => {
+            match fly_with::<zulu_fsw::FswConfig, zulu_plant::PlantConfig>(
                 &config,
                 out.as_deref(),
                 &sets,
+                outputs,
             ) {
                 Ok(r) => {
                     let s = &r.summary;
@@ -98,6 +194,56 @@ fn main() -> ExitCode {
                     ExitCode::from(e.exit_code())
                 }
             }
+        }
+    }
+}
+
+/// Prints how a campaign ended and gives its exit status.
+fn campaign_end(r: Result<CampaignEnd, CampaignError>) -> ExitCode {
+    match r {
+        Ok(end) => {
+            let rep = &end.report;
+            let orbit = rep.outcomes.get("orbit").map_or(0, |c| c.count);
+            let (lo, hi) = rep.outcomes.get("orbit").map_or((0.0, 1.0), |c| c.wilson95);
+            if let Some(e) = &end.exec {
+                let core_s = e.wall_time_s
+                    * std::thread::available_parallelism().map_or(1, usize::from) as f64;
+                eprintln!(
+                    "zulu campaign: flew {} flight(s) ({} done before) in {:.1} s wall, {} at once: {:.3} flights per core-second, mean flight wall time {:.2} s",
+                    e.flown,
+                    e.skipped,
+                    e.wall_time_s,
+                    end.concurrency,
+                    e.flown as f64 / core_s.max(1e-9),
+                    e.flight_wall_s / (e.flown.max(1)) as f64
+                );
+                if e.interrupted {
+                    eprintln!(
+                        "zulu campaign: interrupted: run the same command again to fly the {} flight(s) left",
+                        rep.missing.len()
+                    );
+                }
+            }
+            eprintln!(
+                "zulu campaign: {orbit} of {} flight(s) reached orbit ({:.1} %, Wilson 95 % [{:.1}, {:.1}] %); {} missing; report {}",
+                rep.flights_reported,
+                100.0 * orbit as f64 / rep.flights_reported.max(1) as f64,
+                100.0 * lo,
+                100.0 * hi,
+                rep.missing.len(),
+                end.dir.join("campaign.md").display()
+            );
+            for c in rep.criteria.iter().filter(|c| !c.met) {
+                eprintln!(
+                    "zulu campaign: criterion {} not met: required {}, measured {}",
+                    c.name, c.required, c.measured
+                );
+            }
+            ExitCode::from(end.exit_code())
+        }
+        Err(e) => {
+            eprintln!("zulu campaign: {}", escape_controls(&e.to_string(), false));
+            ExitCode::from(e.exit_code())
         }
     }
 }

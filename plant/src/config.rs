@@ -27,6 +27,8 @@ pub struct PlantConfig {
     pub wind: WindConfig,
     pub dispersions: DispersionConfig,
     pub sensors: SensorConfig,
+    /// Scripted failures of the vehicle and its sensors (`crate::faults`); none by default.
+    pub faults: Vec<crate::faults::Fault>,
 }
 
 impl Default for PlantConfig {
@@ -39,6 +41,7 @@ impl Default for PlantConfig {
             wind: WindConfig::default(),
             dispersions: DispersionConfig::default(),
             sensors: SensorConfig::default(),
+            faults: Vec::new(),
         }
     }
 }
@@ -388,6 +391,16 @@ impl PlantConfig {
                 0.0,
                 3.0,
             )?;
+        }
+        if self.faults.len() > crate::faults::MAX_FAULTS {
+            return Err(ConfigError {
+                key: "faults".into(),
+                value: format!("{} faults", self.faults.len()),
+                allowed: format!("at most {}", crate::faults::MAX_FAULTS),
+            });
+        }
+        for (i, f) in self.faults.iter().enumerate() {
+            f.check(&format!("faults[{i}]"))?;
         }
         let n = &self.sensors;
         check("sensors.gyro_noise_rad_s", n.gyro_noise_rad_s, 0.0, 0.1)?;

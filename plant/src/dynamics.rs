@@ -18,6 +18,7 @@ use crate::env::atmosphere::AtmosphereNear;
 use crate::env::earth;
 use crate::env::gravity::gravity_ft_s2;
 use crate::env::wind;
+use crate::faults::{Axis, GimbalFault};
 use crate::model::Model;
 use crate::state::{PlantState, RigidBody};
 use crate::vehicle_model::MassProps;
@@ -216,7 +217,14 @@ pub fn engine_thrust_lbf(model: &Model, s: &PlantState, slot: usize, t_s: f64) -
     };
     match es.ignition_time_s {
         Some(t_ign) if !es.cut_off => {
-            model.config.dispersions.thrust_scale[slot] * e.thrust.thrust_lbf(t_s - t_ign)
+            let nominal =
+                model.config.dispersions.thrust_scale[slot] * e.thrust.thrust_lbf(t_s - t_ign);
+            let faults = &model.config.faults;
+            if faults.is_empty() {
+                nominal
+            } else {
+                nominal * crate::faults::thrust_factor(faults, slot, t_s)
+            }
         }
         _ => 0.0,
     }
@@ -433,20 +441,78 @@ pub fn advance_actuators(model: &Model, s: &mut PlantState, input: &StepInput, h
             pos_rad: es.pitch_rad,
             rate_rad_s: es.pitch_rate_rad_s,
         };
-        let p = actuators::advance(p, input.gimbal_pitch_cmd_rad[slot], &lim, h_s);
+        let faults = &model.config.faults;
+        let p = faulted_servo(
+            faults,
+            slot,
+            Axis::Pitch,
+            s.t_s,
+            p,
+            input.gimbal_pitch_cmd_rad[slot],
+            lim,
+            h_s,
+        );
         lim.mount_rad = e.mount_yaw_rad;
         let y = ServoState {
             pos_rad: es.yaw_rad,
             rate_rad_s: es.yaw_rate_rad_s,
         };
-        let y = actuators::advance(y, input.gimbal_yaw_cmd_rad[slot], &lim, h_s);
+        let y = faulted_servo(
+            faults,
+            slot,
+            Axis::Yaw,
+            s.t_s,
+            y,
+            input.gimbal_yaw_cmd_rad[slot],
+            lim,
+            h_s,
+        );
         es.pitch_rad = p.pos_rad;
         es.pitch_rate_rad_s = p.rate_rad_s;
         es.yaw_rad = y.pos_rad;
         es.yaw_rate_rad_s = y.rate_rad_s;
     }
     for j in 0..RCS_JETS {
-        s.rcs_throttle[j] = input.rcs_throttle[j].clamp(-1.0, 1.0);
+        let cmd = input.rcs_throttle[j].clamp(-1.0, 1.0);
+        s.rcs_throttle[j] = if model.config.faults.is_empty() {
+            cmd
+        } else {
+            crate::faults::rcs_throttle(&model.config.faults, j, s.t_s, cmd)
+        };
+    }
+}
+
+/// One servo axis advanced by `h_s` towards `cmd_rad`, under the faults acting on it at
+/// `t_s` (stuck: it does not move; hard-over: it is driven to its limit; slow: its rate
+/// limit scaled).
+#[allow(clippy::too_many_arguments)]
+fn faulted_servo(
+    faults: &[crate::faults::Fault],
+    slot: usize,
+    axis: Axis,
+    t_s: f64,
+    state: ServoState,
+    cmd_rad: f64,
+    mut lim: ActuatorLimits,
+    h_s: f64,
+) -> ServoState {
+    if faults.is_empty() {
+        return actuators::advance(state, cmd_rad, &lim, h_s);
+    }
+    match crate::faults::gimbal(faults, slot, axis, t_s) {
+        GimbalFault::None => actuators::advance(state, cmd_rad, &lim, h_s),
+        GimbalFault::Stuck => ServoState {
+            pos_rad: state.pos_rad,
+            rate_rad_s: 0.0,
+        },
+        GimbalFault::HardOver(dir) => {
+            let limit = lim.mount_rad + dir * lim.max_deflection_rad;
+            actuators::advance(state, limit, &lim, h_s)
+        }
+        GimbalFault::Slow(k) => {
+            lim.rate_limit_rad_s *= k;
+            actuators::advance(state, cmd_rad, &lim, h_s)
+        }
     }
 }
 

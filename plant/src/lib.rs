@@ -23,6 +23,7 @@ pub mod dynamics;
 pub mod env;
 pub mod error;
 pub mod events;
+pub mod faults;
 pub mod from_vehicle_data;
 pub mod model;
 pub mod plant;

@@ -77,9 +77,25 @@ pub fn initial_state(model: &Model) -> PlantState {
         wind_rng: Rng::new(model.config.wind.turbulence.seed),
         sensor_rng,
         sensor_errors: errors,
+        faults: crate::faults::FaultState::new(model.config.sensors.seed),
     };
     draw_sensor_noise(model, &mut s);
+    advance_faults(model, &mut s);
     s
+}
+
+/// The faults' state at the state's time: what a fault starting now holds, the bursts'
+/// noise. Nothing happens without faults.
+fn advance_faults(model: &Model, s: &mut PlantState) {
+    let faults = &model.config.faults;
+    if faults.is_empty() {
+        return;
+    }
+    let clean = crate::faults::needs_capture(faults, &s.faults, s.t_s)
+        .then(|| sensors::sensors_without_faults(model, s));
+    let mut fs = s.faults;
+    crate::faults::advance(faults, &mut fs, s.t_s, clean.as_ref());
+    s.faults = fs;
 }
 
 /// Fresh white-noise samples for the next sensor frame (no draw when noise is off).
@@ -316,5 +332,6 @@ pub fn step_frame_pure(
     // Time from the frame count, not accumulated substeps: stamps stay exact multiples.
     s.t_s = s.frame as f64 * frame_dt_s;
     draw_sensor_noise(model, &mut s);
+    advance_faults(model, &mut s);
     s
 }

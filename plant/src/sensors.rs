@@ -127,6 +127,14 @@ pub fn total_angle_of_attack_rad(v_air_body: &[f64; 3]) -> f64 {
 
 /// The sensor frame of state `s` (sequence number = frames stepped).
 pub fn sensors(model: &Model, s: &PlantState) -> SensorFrame {
+    let mut frame = sensors_without_faults(model, s);
+    crate::faults::apply_to_sensors(&model.config.faults, &s.faults, s.t_s, &mut frame);
+    frame
+}
+
+/// The sensor frame of state `s` as healthy sensors give it (their noise and biases, none of
+/// the scripted faults): what a stuck channel holds.
+pub fn sensors_without_faults(model: &Model, s: &PlantState) -> SensorFrame {
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
     sensor_frame(s, &nav, &l, f)
@@ -138,7 +146,9 @@ pub fn sensors(model: &Model, s: &PlantState) -> SensorFrame {
 pub fn sensors_and_truth(model: &Model, s: &PlantState) -> (SensorFrame, PlantTruth) {
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
-    (sensor_frame(s, &nav, &l, f), truth_record(s, &nav, &l, f))
+    let mut frame = sensor_frame(s, &nav, &l, f);
+    crate::faults::apply_to_sensors(&model.config.faults, &s.faults, s.t_s, &mut frame);
+    (frame, truth_record(s, &nav, &l, f))
 }
 
 fn sensor_frame(s: &PlantState, nav: &Navigation, l: &Loads, f: [f64; 3]) -> SensorFrame {

@@ -76,6 +76,8 @@ pub struct PlantState {
     pub wind_rng: Rng,
     pub sensor_rng: Rng,
     pub sensor_errors: SensorErrors,
+    /// What the scripted faults hold between frames (`crate::faults`).
+    pub faults: crate::faults::FaultState,
 }
 
 impl PlantState {

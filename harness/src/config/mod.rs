@@ -36,6 +36,23 @@ pub trait Section: Serialize + DeserializeOwned + Default + Clone + Debug {
     fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
         Vec::new()
     }
+    /// The faults the table scripts (`[[plant.faults]]`), for the run's summary; none by
+    /// default.
+    fn injected_faults(&self) -> Vec<InjectedFault> {
+        Vec::new()
+    }
+}
+
+/// A scripted fault as the run's summary lists it (`summary.json` `faults.injected`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InjectedFault {
+    /// Its kind (`gimbal_stuck`).
+    pub kind: &'static str,
+    /// What it acts on (`slot 2 pitch`, `gyro_y`, `jet 1`).
+    pub target: String,
+    /// Its window as configured (s of sim time); `end_s` none: to the end of the flight.
+    pub start_s: f64,
+    pub end_s: Option<f64>,
 }
 
 /// The `[fsw]` table also sets the frame rate of the whole run.

@@ -86,6 +86,17 @@ impl Section for zulu_plant::PlantConfig {
     fn paths_mut(&mut self) -> Vec<(&'static str, &mut PathBuf)> {
         vec![("vehicle_dir", &mut self.vehicle_dir)]
     }
+    fn injected_faults(&self) -> Vec<super::InjectedFault> {
+        self.faults
+            .iter()
+            .map(|f| super::InjectedFault {
+                kind: f.kind(),
+                target: f.target(),
+                start_s: f.window().0,
+                end_s: f.end_s(),
+            })
+            .collect()
+    }
 }
 
 /// The launch config of a Zulu run.

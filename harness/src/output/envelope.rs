@@ -415,6 +415,20 @@ pub fn evaluate_tables(
     ])
 }
 
+/// `envelope.json`: every row with its bounds, value and verdict (what a campaign counts).
+pub fn json(rows: &[EnvelopeRow]) -> String {
+    let rows: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "id": r.id, "quantity": r.quantity, "nominal": r.nominal,
+                "value": r.value, "lo": r.lo, "hi": r.hi, "passed": r.passed(),
+            })
+        })
+        .collect();
+    serde_json::to_string_pretty(&rows).unwrap_or_else(|_| "[]".into()) + "\n"
+}
+
 /// The rows as a Markdown table (for reports and `envelope.md`).
 pub fn markdown(rows: &[EnvelopeRow]) -> String {
     let mut s = String::from(

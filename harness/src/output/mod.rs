@@ -17,7 +17,8 @@ pub use crate::error::{McapError, OutputError};
 /// What [`write_run_outputs`] produced.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct OutputReport {
-    pub mcap: mcap_record::McapReport,
+    /// `None`: lean outputs (no flight.mcap, no plots).
+    pub mcap: Option<mcap_record::McapReport>,
     pub plots: Vec<String>,
     pub envelope_failures: Vec<String>,
 }
@@ -73,18 +74,21 @@ impl Drop for McapJob {
 /// the CSV record files, `flight.csv` and `summary.json` already there. The envelope is reported,
 /// not enforced (dispersed or short runs are not expected to meet it).
 pub fn write_run_outputs(dir: &Path) -> Result<OutputReport, OutputError> {
-    finish_run_outputs(dir, McapJob::start(dir), None)
+    finish_run_outputs(dir, Some(McapJob::start(dir)), None)
 }
 
 /// As [`write_run_outputs`], with `flight.mcap` already under way in `mcap`: the plots and
 /// the envelope are drawn while it is written. `fsw`: the run's `fsw_record` table when the
 /// caller already has it (the envelope then does not read `fsw_record.csv` again).
+/// `mcap` `None`: lean outputs, the envelope only (`envelope.md`, `envelope.json`), no
+/// flight.mcap and no plots (a campaign's flights).
 pub fn finish_run_outputs(
     dir: &Path,
-    mcap: McapJob,
+    mcap: Option<McapJob>,
     fsw: Option<&crate::table::Table>,
 ) -> Result<OutputReport, OutputError> {
     let _ = std::fs::remove_file(dir.join("envelope.md"));
+    let _ = std::fs::remove_file(dir.join("envelope.json"));
     let _ = std::fs::remove_dir_all(dir.join("plots"));
     let table = flight_table::FlightTable::read(&dir.join("flight.csv"))?;
     // The envelope (which also reads fsw_record.csv) beside the plots: both only read.
@@ -92,7 +96,10 @@ pub fn finish_run_outputs(
         let envelope = std::thread::Builder::new()
             .name("envelope".into())
             .spawn_scoped(scope, || envelope::evaluate_flight(dir, &table, fsw));
-        let plots = plots::write_plots(&table, &dir.join("plots"));
+        let plots = match mcap {
+            Some(_) => plots::write_plots(&table, &dir.join("plots")),
+            None => Ok(Vec::new()),
+        };
         let envelope = match envelope {
             Ok(handle) => handle
                 .join()
@@ -105,6 +112,7 @@ pub fn finish_run_outputs(
     let envelope_failures = match envelope {
         Ok(rows) => {
             let _ = std::fs::write(dir.join("envelope.md"), envelope::markdown(&rows));
+            let _ = std::fs::write(dir.join("envelope.json"), envelope::json(&rows));
             rows.iter()
                 .filter(|r| !r.passed())
                 .map(envelope::EnvelopeRow::describe)
@@ -112,7 +120,7 @@ pub fn finish_run_outputs(
         }
         Err(e) => vec![format!("envelope not evaluated: {e}")],
     };
-    let mcap = mcap.finish()?;
+    let mcap = mcap.map(McapJob::finish).transpose()?;
     Ok(OutputReport {
         mcap,
         plots,
