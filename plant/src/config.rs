@@ -148,6 +148,49 @@ pub struct DispersionConfig {
     /// seed's stage-1 case is `[0, 0, 1000]` (a 1000 ft-lb yaw torque, line 166). Each
     /// within +/-1e6.
     pub disturbance_torque_ft_lbf: [[f64; 3]; 3],
+    /// Thrust scale per stage, on top of `thrust_scale` (slot 2 is the stage-2 and the
+    /// stage-3 engine: this disperses them apart). Allowed [0.5, 1.5].
+    pub stage_thrust_scale: [f64; 3],
+    /// Specific-impulse scale per engine slot: the mass flow for a thrust is divided by it
+    /// (Isp apart from thrust). Allowed [0.8, 1.2].
+    pub isp_scale: [f64; 3],
+    /// Delay between the FSW's ignition command and the start of the thrust curve, per stage
+    /// (s). Allowed [0, 2].
+    pub ignition_delay_s: [f64; 3],
+    /// Thrust misalignment per engine slot, [pitch, yaw] about the gimballed axis (rad).
+    /// Each within +/-0.02 (1.15 deg).
+    pub thrust_misalignment_rad: [[f64; 2]; 3],
+    /// Scale of every TVC servo's rate limit. Allowed [0.25, 2].
+    pub actuator_rate_scale: f64,
+    /// Scale of the air density (every altitude). Allowed [0.7, 1.3].
+    pub density_scale: f64,
+    /// Rotation of the steady wind-shear profile's direction (deg, + clockwise seen from
+    /// above: north towards east). Allowed [-180, 180].
+    pub wind_direction_offset_deg: f64,
+    /// Release conditions added to the vehicle data's release state.
+    pub release: ReleaseDispersion,
+}
+
+/// Offsets of the state at release from the carrier aircraft. Heading and gamma turn the
+/// vehicle with its velocity (the angle of attack kept); `alpha_offset_deg` pitches the body
+/// alone.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReleaseDispersion {
+    /// Allowed [-10000, 10000] ft.
+    pub alt_offset_ft: f64,
+    /// Allowed [-200, 200] ft/s.
+    pub speed_offset_ft_s: f64,
+    /// Allowed [-10, 10] deg.
+    pub gamma_offset_deg: f64,
+    /// Allowed [-5, 5] deg.
+    pub alpha_offset_deg: f64,
+    /// Allowed [-30, 30] deg.
+    pub heading_offset_deg: f64,
+    /// Allowed [-10, 10] deg.
+    pub lat_offset_deg: f64,
+    /// Body rates added at release, each within +/-0.1 rad/s.
+    pub rates_offset_rad_s: [f64; 3],
 }
 
 impl Default for DispersionConfig {
@@ -157,6 +200,14 @@ impl Default for DispersionConfig {
             thrust_scale: [1.0; 3],
             aero_scale: [1.0; 6],
             disturbance_torque_ft_lbf: [[0.0; 3]; 3],
+            stage_thrust_scale: [1.0; 3],
+            isp_scale: [1.0; 3],
+            ignition_delay_s: [0.0; 3],
+            thrust_misalignment_rad: [[0.0; 2]; 3],
+            actuator_rate_scale: 1.0,
+            density_scale: 1.0,
+            wind_direction_offset_deg: 0.0,
+            release: ReleaseDispersion::default(),
         }
     }
 }
@@ -169,6 +220,13 @@ pub struct SensorConfig {
     pub enabled: bool,
     /// Generator seed, 0..=9223372036854775807 (a TOML integer is 64-bit signed).
     pub seed: u64,
+    /// Deterministic per-axis errors, applied whenever non-zero (`enabled` turns on the
+    /// random ones): gyro and accelerometer biases (rad/s within +/-0.01; ft/s^2 within
+    /// +/-1), scale-factor errors (fraction of the reading, each within +/-0.01).
+    pub gyro_bias_fixed_rad_s: [f64; 3],
+    pub accel_bias_fixed_ft_s2: [f64; 3],
+    pub gyro_scale_factor: [f64; 3],
+    pub accel_scale_factor: [f64; 3],
     /// Rate-gyro noise and bias sigma (rad/s). Allowed [0, 0.1].
     pub gyro_noise_rad_s: f64,
     pub gyro_bias_rad_s: f64,
@@ -195,6 +253,10 @@ impl Default for SensorConfig {
             nav_attitude_noise_rad: 0.0,
             nav_velocity_noise_ft_s: 0.0,
             nav_altitude_noise_ft: 0.0,
+            gyro_bias_fixed_rad_s: [0.0; 3],
+            accel_bias_fixed_ft_s2: [0.0; 3],
+            gyro_scale_factor: [0.0; 3],
+            accel_scale_factor: [0.0; 3],
         }
     }
 }
@@ -384,6 +446,92 @@ impl PlantConfig {
                 1.5,
             )?;
         }
+        for s in 0..3 {
+            check(
+                format!("dispersions.stage_thrust_scale[{s}]"),
+                d.stage_thrust_scale[s],
+                0.5,
+                1.5,
+            )?;
+            check(
+                format!("dispersions.isp_scale[{s}]"),
+                d.isp_scale[s],
+                0.8,
+                1.2,
+            )?;
+            check(
+                format!("dispersions.ignition_delay_s[{s}]"),
+                d.ignition_delay_s[s],
+                0.0,
+                2.0,
+            )?;
+            for k in 0..2 {
+                check(
+                    format!("dispersions.thrust_misalignment_rad[{s}][{k}]"),
+                    d.thrust_misalignment_rad[s][k],
+                    -0.02,
+                    0.02,
+                )?;
+            }
+        }
+        check(
+            "dispersions.actuator_rate_scale",
+            d.actuator_rate_scale,
+            0.25,
+            2.0,
+        )?;
+        check("dispersions.density_scale", d.density_scale, 0.7, 1.3)?;
+        check(
+            "dispersions.wind_direction_offset_deg",
+            d.wind_direction_offset_deg,
+            -180.0,
+            180.0,
+        )?;
+        let r = &d.release;
+        check(
+            "dispersions.release.alt_offset_ft",
+            r.alt_offset_ft,
+            -1.0e4,
+            1.0e4,
+        )?;
+        check(
+            "dispersions.release.speed_offset_ft_s",
+            r.speed_offset_ft_s,
+            -200.0,
+            200.0,
+        )?;
+        check(
+            "dispersions.release.gamma_offset_deg",
+            r.gamma_offset_deg,
+            -10.0,
+            10.0,
+        )?;
+        check(
+            "dispersions.release.alpha_offset_deg",
+            r.alpha_offset_deg,
+            -5.0,
+            5.0,
+        )?;
+        check(
+            "dispersions.release.heading_offset_deg",
+            r.heading_offset_deg,
+            -30.0,
+            30.0,
+        )?;
+        check(
+            "dispersions.release.lat_offset_deg",
+            r.lat_offset_deg,
+            -10.0,
+            10.0,
+        )?;
+        for k in 0..3 {
+            check(
+                format!("dispersions.release.rates_offset_rad_s[{k}]"),
+                r.rates_offset_rad_s[k],
+                -0.1,
+                0.1,
+            )?;
+        }
         for k in 0..6 {
             check(
                 format!("dispersions.aero_scale[{k}]"),
@@ -403,6 +551,32 @@ impl PlantConfig {
             f.check(&format!("faults[{i}]"))?;
         }
         let n = &self.sensors;
+        for k in 0..3 {
+            check(
+                format!("sensors.gyro_bias_fixed_rad_s[{k}]"),
+                n.gyro_bias_fixed_rad_s[k],
+                -0.01,
+                0.01,
+            )?;
+            check(
+                format!("sensors.accel_bias_fixed_ft_s2[{k}]"),
+                n.accel_bias_fixed_ft_s2[k],
+                -1.0,
+                1.0,
+            )?;
+            check(
+                format!("sensors.gyro_scale_factor[{k}]"),
+                n.gyro_scale_factor[k],
+                -0.01,
+                0.01,
+            )?;
+            check(
+                format!("sensors.accel_scale_factor[{k}]"),
+                n.accel_scale_factor[k],
+                -0.01,
+                0.01,
+            )?;
+        }
         check("sensors.gyro_noise_rad_s", n.gyro_noise_rad_s, 0.0, 0.1)?;
         check("sensors.gyro_bias_rad_s", n.gyro_bias_rad_s, 0.0, 0.1)?;
         check("sensors.accel_noise_ft_s2", n.accel_noise_ft_s2, 0.0, 10.0)?;

@@ -150,7 +150,12 @@ pub fn substep_frame(
     let up_eci = c_ecef_eci.transpose() * Vector3::new(clat * clon, clat * slon, slat);
     let mut wind_ned = [0.0; 3];
     if cfg.wind.shear.enabled {
-        let ne = wind::shear_ne_ft_s(&cfg.wind.shear.profile, geo.alt_ft);
+        let mut ne = wind::shear_ne_ft_s(&cfg.wind.shear.profile, geo.alt_ft);
+        let turn_deg = cfg.dispersions.wind_direction_offset_deg;
+        if turn_deg != 0.0 {
+            let (sin, cos) = turn_deg.to_radians().sin_cos();
+            ne = [cos * ne[0] - sin * ne[1], sin * ne[0] + cos * ne[1]];
+        }
         wind_ned[0] += ne[0];
         wind_ned[1] += ne[1];
     }
@@ -169,7 +174,14 @@ pub fn substep_frame(
     let mut thrust_dir = [Vector3::zeros(); ENGINE_SLOTS];
     for slot in 0..ENGINE_SLOTS {
         if model.engine(s.stage, slot).is_some() && s.engines[slot].ignition_time_s.is_some() {
-            thrust_dir[slot] = thrust_direction(s.engines[slot].pitch_rad, s.engines[slot].yaw_rad);
+            let es = &s.engines[slot];
+            let [mp, my] = cfg.dispersions.thrust_misalignment_rad[slot];
+            // Added only when set: x + 0.0 turns -0.0 into +0.0.
+            thrust_dir[slot] = if mp == 0.0 && my == 0.0 {
+                thrust_direction(es.pitch_rad, es.yaw_rad)
+            } else {
+                thrust_direction(es.pitch_rad + mp, es.yaw_rad + my)
+            };
         }
     }
     let heavier = model.vehicle.mass.at_mass(rb.mass_slug);
@@ -217,8 +229,13 @@ pub fn engine_thrust_lbf(model: &Model, s: &PlantState, slot: usize, t_s: f64) -
     };
     match es.ignition_time_s {
         Some(t_ign) if !es.cut_off => {
-            let nominal =
-                model.config.dispersions.thrust_scale[slot] * e.thrust.thrust_lbf(t_s - t_ign);
+            let d = &model.config.dispersions;
+            // A zero delay subtracts 0.0 and a unit scale multiplies by 1.0: exact, so the
+            // undispersed flight is bit for bit the flight before these keys existed.
+            let since_ignition_s = t_s - t_ign - d.ignition_delay_s[s.stage];
+            let nominal = d.thrust_scale[slot]
+                * d.stage_thrust_scale[s.stage]
+                * e.thrust.thrust_lbf(since_ignition_s);
             let faults = &model.config.faults;
             if faults.is_empty() {
                 nominal
@@ -269,7 +286,12 @@ pub fn loads(model: &Model, s: &PlantState, f: &SubstepFrame, rb: &RigidBody, t_
     let wind_ned = f.wind_ned_ft_s;
     let v_air_body = c_body_eci * (v_rel_eci - wind_eci) - v3(&s.turbulence.vel_body_ft_s);
     let airspeed = v_air_body.norm();
-    let qbar = 0.5 * atm.density_slug_ft3 * airspeed * airspeed;
+    let rho = if disp.density_scale == 1.0 {
+        atm.density_slug_ft3
+    } else {
+        atm.density_slug_ft3 * disp.density_scale
+    };
+    let qbar = 0.5 * rho * airspeed * airspeed;
     let (alpha, beta) = if airspeed > 1e-6 {
         (
             v_air_body.z.atan2(v_air_body.x),
@@ -345,7 +367,7 @@ pub fn loads(model: &Model, s: &PlantState, f: &SubstepFrame, rb: &RigidBody, t_
         let f_lbf = f.thrust_dir[slot] * t_lbf;
         force += f_lbf;
         moment += (v3(&e.gimbal_ft) - cg).cross(&f_lbf);
-        mdot -= t_lbf / (e.isp_s * G0_FT_S2);
+        mdot -= t_lbf / (e.isp_s * disp.isp_scale[slot] * G0_FT_S2);
     }
 
     // RCS jets: continuous throttle along their fixed direction.
@@ -434,7 +456,7 @@ pub fn advance_actuators(model: &Model, s: &mut PlantState, input: &StepInput, h
         let mut lim = ActuatorLimits {
             mount_rad: e.mount_pitch_rad,
             max_deflection_rad: e.max_deflection_rad,
-            rate_limit_rad_s: e.rate_limit_rad_s,
+            rate_limit_rad_s: e.rate_limit_rad_s * model.config.dispersions.actuator_rate_scale,
             servo: e.servo,
         };
         let p = ServoState {

@@ -374,13 +374,25 @@ impl Fault {
 /// What the faults keep between frames (in the `Copy` plant state): the values a stuck
 /// channel or a navigation dropout hold (NaN: not yet captured), the noise bursts' current
 /// samples and their generator.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct FaultState {
     pub hold: [f64; MAX_FAULTS],
     pub burst: [f64; MAX_FAULTS],
     /// Navigation fields held: euler (3), velocity (3), lat, lon, alt, gamma, heading.
     pub nav_hold: [f64; 11],
     pub rng: Rng,
+}
+
+/// Equal bit for bit: "nothing held" (NaN) equals itself, as a state compared for
+/// determinism must.
+impl PartialEq for FaultState {
+    fn eq(&self, other: &Self) -> bool {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        bits(&self.hold) == bits(&other.hold)
+            && bits(&self.burst) == bits(&other.burst)
+            && bits(&self.nav_hold) == bits(&other.nav_hold)
+            && self.rng == other.rng
+    }
 }
 
 impl FaultState {

@@ -33,7 +33,7 @@ pub struct Plant {
 /// The release state of a model (t = 0): the release point and velocity of the vehicle data,
 /// stage-1 engines unlit at their mounts, sensor biases drawn from the sensor seed.
 pub fn initial_state(model: &Model) -> PlantState {
-    let rel = &model.vehicle.release;
+    let rel = &dispersed_release(model);
     let r_ecef = earth::geodetic_to_ecef(Geodetic {
         lat_rad: rel.lat_rad,
         lon_rad: rel.lon_rad,
@@ -82,6 +82,40 @@ pub fn initial_state(model: &Model) -> PlantState {
     draw_sensor_noise(model, &mut s);
     advance_faults(model, &mut s);
     s
+}
+
+/// The vehicle data's release state with `dispersions.release` added, each offset only when
+/// non-zero (an undispersed release is bit for bit the data's). Heading and gamma turn the
+/// body with the velocity (the angle of attack kept), `alpha_offset_deg` pitches the body.
+fn dispersed_release(model: &Model) -> crate::vehicle_model::ReleaseModel {
+    let mut rel = model.vehicle.release;
+    let d = &model.config.dispersions.release;
+    if d.alt_offset_ft != 0.0 {
+        rel.alt_ft += d.alt_offset_ft;
+    }
+    if d.speed_offset_ft_s != 0.0 {
+        rel.speed_ft_s += d.speed_offset_ft_s;
+    }
+    if d.lat_offset_deg != 0.0 {
+        rel.lat_rad += d.lat_offset_deg.to_radians();
+    }
+    if d.gamma_offset_deg != 0.0 {
+        rel.gamma_rad += d.gamma_offset_deg.to_radians();
+        rel.euler_rad[1] += d.gamma_offset_deg.to_radians();
+    }
+    if d.alpha_offset_deg != 0.0 {
+        rel.euler_rad[1] += d.alpha_offset_deg.to_radians();
+    }
+    if d.heading_offset_deg != 0.0 {
+        rel.heading_rad += d.heading_offset_deg.to_radians();
+        rel.euler_rad[2] += d.heading_offset_deg.to_radians();
+    }
+    for k in 0..3 {
+        if d.rates_offset_rad_s[k] != 0.0 {
+            rel.omega_body_rad_s[k] += d.rates_offset_rad_s[k];
+        }
+    }
+    rel
 }
 
 /// The faults' state at the state's time: what a fault starting now holds, the bursts'

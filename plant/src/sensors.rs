@@ -137,7 +137,29 @@ pub fn sensors(model: &Model, s: &PlantState) -> SensorFrame {
 pub fn sensors_without_faults(model: &Model, s: &PlantState) -> SensorFrame {
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
-    sensor_frame(s, &nav, &l, f)
+    let mut frame = sensor_frame(s, &nav, &l, f);
+    fixed_errors(model, &mut frame);
+    frame
+}
+
+/// The deterministic per-axis sensor errors (`sensors.*_fixed_*`, `*_scale_factor`), each
+/// applied only when non-zero: an undispersed frame is bit for bit unchanged.
+fn fixed_errors(model: &Model, frame: &mut SensorFrame) {
+    let c = &model.config.sensors;
+    for k in 0..3 {
+        if c.gyro_scale_factor[k] != 0.0 {
+            frame.gyro_rate_rad_s[k] *= 1.0 + c.gyro_scale_factor[k];
+        }
+        if c.gyro_bias_fixed_rad_s[k] != 0.0 {
+            frame.gyro_rate_rad_s[k] += c.gyro_bias_fixed_rad_s[k];
+        }
+        if c.accel_scale_factor[k] != 0.0 {
+            frame.accel_specific_force_ft_s2[k] *= 1.0 + c.accel_scale_factor[k];
+        }
+        if c.accel_bias_fixed_ft_s2[k] != 0.0 {
+            frame.accel_specific_force_ft_s2[k] += c.accel_bias_fixed_ft_s2[k];
+        }
+    }
 }
 
 /// The sensor frame and the truth record of state `s`, bit for bit those of [`sensors`] and
@@ -147,6 +169,7 @@ pub fn sensors_and_truth(model: &Model, s: &PlantState) -> (SensorFrame, PlantTr
     let nav = navigation(model, s);
     let (l, f) = loads_and_specific_force(model, s);
     let mut frame = sensor_frame(s, &nav, &l, f);
+    fixed_errors(model, &mut frame);
     crate::faults::apply_to_sensors(&model.config.faults, &s.faults, s.t_s, &mut frame);
     (frame, truth_record(s, &nav, &l, f))
 }

@@ -41,7 +41,7 @@ pub struct Metrics {
     pub inclination_deg: Option<f64>,
     pub maxq_psf: Option<f64>,
     pub max_qalpha_psf_deg: Option<f64>,
-    /// Largest |sideslip| of the flight (deg).
+    /// Largest |sideslip| while the dynamic pressure is at least 10 psf (deg).
     pub max_abs_beta_deg: Option<f64>,
     /// Time any TVC gimbal sat within 0.01 deg of its deflection limit about the mount (s).
     pub gimbal_saturated_s: Option<f64>,
@@ -100,6 +100,10 @@ impl FlightResult {
     }
 }
 
+/// Dynamic pressure above which sideslip counts (psf): the atmospheric flight (the release
+/// is at ~48 psf, stage 2 leaves the atmosphere below 1 psf).
+const BETA_MIN_QBAR_PSF: f64 = 10.0;
+
 /// Fraction of a deflection limit treated as "at the limit": 0.01 deg of 5.
 const AT_LIMIT_DEG: f64 = 0.01;
 
@@ -149,8 +153,15 @@ pub fn table_metrics(t: &FlightTable, lim: &Limits, m: &mut Metrics) {
     if time.len() < 2 {
         return;
     }
-    if let Ok(beta) = t.col("beta_deg") {
-        m.max_abs_beta_deg = Some(beta.iter().fold(0.0, |a, b| a.max(b.abs())));
+    // Sideslip is a load only in the air: above the atmosphere it is just the angle between
+    // the body axis and the velocity (any value in coast or drift at near-zero qbar).
+    if let (Ok(beta), Ok(qbar)) = (t.col("beta_deg"), t.col("qbar_psf")) {
+        m.max_abs_beta_deg = Some(
+            beta.iter()
+                .zip(qbar)
+                .filter(|(_, q)| **q >= BETA_MIN_QBAR_PSF)
+                .fold(0.0, |a, (b, _)| a.max(b.abs())),
+        );
     }
     let dt = |i: usize| {
         if i + 1 < time.len() {
@@ -247,12 +258,12 @@ mod tests {
 
     #[test]
     fn saturation_counts_the_time_at_the_limit_about_the_mount_of_the_flying_stage() {
-        let text = "t_s,phase,dy1_deg,dz1_deg,dy2_deg,dz2_deg,dy3_deg,dz3_deg,thrust1_lbf,thrust2_lbf,thrust3_lbf,rcs1_lbf,rcs2_lbf,beta_deg\n\
-            0.0,drift,0,0,0,0,0,0,0,0,0,800,0,0.1\n\
-            0.5,stage1,5.7,0,0,0,0,0,1,1,0,0,0,-0.3\n\
-            1.0,stage1,5.0,0,0,0,0,0,1,1,0,0,0,0.2\n\
-            1.5,stage2,0,0,0,0,0,-5.0,0,0,1,0,-800,0\n\
-            2.0,stage3,0,0,0,0,0,4.0,0,0,1,0,0,0\n";
+        let text = "t_s,phase,dy1_deg,dz1_deg,dy2_deg,dz2_deg,dy3_deg,dz3_deg,thrust1_lbf,thrust2_lbf,thrust3_lbf,rcs1_lbf,rcs2_lbf,beta_deg,qbar_psf\n\
+            0.0,drift,0,0,0,0,0,0,0,0,0,800,0,0.1,50\n\
+            0.5,stage1,5.7,0,0,0,0,0,1,1,0,0,0,-0.3,60\n\
+            1.0,stage1,5.0,0,0,0,0,0,1,1,0,0,0,0.2,70\n\
+            1.5,stage2,0,0,0,0,0,-5.0,0,0,1,0,-800,0,20\n\
+            2.0,stage3,0,0,0,0,0,4.0,0,0,1,0,0,40,0.5\n";
         let t = FlightTable::parse(text).unwrap();
         let lim = Limits {
             engines: vec![
@@ -269,6 +280,7 @@ mod tests {
         assert_eq!(m.gimbal_saturated_s, Some(1.0));
         // Rows 0.0 s and 1.5 s.
         assert_eq!(m.rcs_saturated_s, Some(1.0));
+        // The 40 deg of the last row is at 0.5 psf: not a load.
         assert_eq!(m.max_abs_beta_deg, Some(0.3));
     }
 
