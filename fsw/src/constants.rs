@@ -98,7 +98,11 @@ pub struct LateralGuidance {
 #[serde(deny_unknown_fields)]
 pub struct Insertion {
     pub earth_mu_ft3_s2: f64,
-    pub earth_radius_ft: f64,
+    /// Equatorial radius and flattening of the reference ellipsoid on which the navigation's
+    /// latitude and altitude are geodetic: the cutoff test needs the geocentric radius (a
+    /// sphere of the Flixan radius plus geodetic altitude is ~28 kft short at insertion).
+    pub earth_equatorial_radius_ft: f64,
+    pub earth_flattening: f64,
     pub earth_rate_rad_s: f64,
     /// Cut off when inertial speed >= this ratio times the circular speed at the altitude.
     pub circular_speed_ratio: f64,
@@ -173,7 +177,7 @@ impl Allowed {
 impl FswConstants {
     /// Every constant with its allowed range (see [`Allowed`]); positions are in the vehicle
     /// reference axes (x aft-negative, the vehicle spans about -250..0 ft).
-    fn allowed(&self) -> [Allowed; 39] {
+    fn allowed(&self) -> [Allowed; 40] {
         use Allowed as A;
         let (g, tvc, rcs, tl) = (&self.geometry, &self.tvc, &self.rcs, &self.timeline);
         let (cg, dh, e, lg, ins) = (
@@ -313,10 +317,17 @@ impl FswConstants {
                 1.478e16,
             ),
             A::closed(
-                "insertion.earth_radius_ft",
-                ins.earth_radius_ft,
+                "insertion.earth_equatorial_radius_ft",
+                ins.earth_equatorial_radius_ft,
                 1.988e7,
                 2.197e7,
+            ),
+            // WGS-84: 1 / 298.257; 0 is a sphere.
+            A::closed(
+                "insertion.earth_flattening",
+                ins.earth_flattening,
+                0.0,
+                0.01,
             ),
             A::closed(
                 "insertion.earth_rate_rad_s",

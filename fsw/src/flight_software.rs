@@ -460,13 +460,20 @@ impl FlightSoftware {
         }
     }
 
-    /// Inertial speed >= ratio * circular speed at the current radius.
+    /// Inertial speed >= ratio * circular speed at the current geocentric radius.
     fn insertion_reached(&self, f: &SensorFrame) -> bool {
         let ins = &self.params.constants.insertion;
-        let r = ins.earth_radius_ft + f.nav_alt_ft;
-        let east = f.nav_vel_ned_ft_s[1] + ins.earth_rate_rad_s * r * f.nav_lat_rad.cos();
+        let (r_ft, axis_dist_ft) = crate::kinematics::geocentric_radius_ft(
+            ins.earth_equatorial_radius_ft,
+            ins.earth_flattening,
+            f.nav_lat_rad,
+            f.nav_alt_ft,
+        );
+        // The Earth's rotation adds omega x r: east, the distance from the spin axis times
+        // the rate.
+        let east = f.nav_vel_ned_ft_s[1] + ins.earth_rate_rad_s * axis_dist_ft;
         let v2 = f.nav_vel_ned_ft_s[0].powi(2) + east * east + f.nav_vel_ned_ft_s[2].powi(2);
-        let vc = (ins.earth_mu_ft3_s2 / r).sqrt();
+        let vc = (ins.earth_mu_ft3_s2 / r_ft).sqrt();
         v2.sqrt() >= ins.circular_speed_ratio * vc
     }
 

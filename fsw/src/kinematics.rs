@@ -72,3 +72,39 @@ mod tests {
         assert!((b.to_degrees() - 1.0).abs() < 1e-9);
     }
 }
+
+/// The geocentric radius (ft) of the point at geodetic latitude `lat_rad` and height
+/// `alt_ft` above the ellipsoid of equatorial radius `a_ft` and flattening `f`, and its
+/// distance from the spin axis (ft): `r = |(x, z)|` with `x = (N + h) cos(lat)`,
+/// `z = (N (1 - e^2) + h) sin(lat)`, `N = a / sqrt(1 - e^2 sin^2(lat))`, `e^2 = f (2 - f)`.
+pub fn geocentric_radius_ft(a_ft: f64, f: f64, lat_rad: f64, alt_ft: f64) -> (f64, f64) {
+    let e2 = f * (2.0 - f);
+    let (s, c) = lat_rad.sin_cos();
+    let n = a_ft / (1.0 - e2 * s * s).sqrt();
+    let x = (n + alt_ft) * c;
+    let z = (n * (1.0 - e2) + alt_ft) * s;
+    ((x * x + z * z).sqrt(), x)
+}
+
+#[cfg(test)]
+mod geocentric_tests {
+    use super::geocentric_radius_ft;
+
+    const A_FT: f64 = 2.092_564_63e7;
+    const F: f64 = 3.352_810_664_7e-3;
+
+    #[test]
+    fn the_radius_is_a_plus_h_at_the_equator_and_b_plus_h_at_the_pole() {
+        let (r, x) = geocentric_radius_ft(A_FT, F, 0.0, 842_000.0);
+        assert!((r - (A_FT + 842_000.0)).abs() < 1e-6 && (x - r).abs() < 1e-6);
+        let (r, x) = geocentric_radius_ft(A_FT, F, std::f64::consts::FRAC_PI_2, 1000.0);
+        assert!((r - (A_FT * (1.0 - F) + 1000.0)).abs() < 1e-6, "{r}");
+        assert!(x.abs() < 1e-6);
+        // The Flixan sphere (2.0896e7 ft) plus altitude is ~29.6 kft short at the equator.
+        let (r, _) = geocentric_radius_ft(A_FT, F, 0.15, 842_000.0);
+        assert!(r - (2.0896e7 + 842_000.0) > 28_000.0, "{r}");
+        // A sphere (f = 0) is a + h everywhere.
+        let (r, _) = geocentric_radius_ft(A_FT, 0.0, 0.7, 5.0);
+        assert!((r - (A_FT + 5.0)).abs() < 1e-6);
+    }
+}

@@ -29,3 +29,33 @@ fn default_parameters_load_and_give_the_seed_timeline() {
         "{ev:?}"
     );
 }
+
+/// The pitch command never steps: between any two rows of `commands.csv` (the edge rows
+/// 0.001 s before each event included) theta moves at most 30 deg/s, a rate the 25 deg/s
+/// gimbals can follow (the design's fastest is the 8 deg/s pitch-up after ignition).
+/// At cutoff in particular the command holds the burnout attitude: a coast attitude in the
+/// rows after insertion would be a ~17 deg step the FSW flies as a ramp over the last
+/// command interval of the burn.
+#[test]
+fn the_pitch_command_has_no_step_anywhere_and_holds_at_cutoff() {
+    let p = FswParams::embedded().unwrap();
+    let table = p.guidance.table();
+    let (t, rows) = (table.times(), table.rows());
+    let mut fastest = (0.0, 0.0);
+    for k in 1..t.len() {
+        let rate = (rows[k][0] - rows[k - 1][0]).abs() / (t[k] - t[k - 1]);
+        if rate > fastest.0 {
+            fastest = (rate, t[k]);
+        }
+    }
+    assert!(
+        fastest.0 <= 30.0,
+        "theta_cmd moves {:.1} deg/s at {} s",
+        fastest.0,
+        fastest.1
+    );
+    // Around the believed cutoff (stage-3 thrust ends at 315 s) the command is the burn's.
+    let before = table.at(314.5)[0];
+    let after = table.at(316.0)[0];
+    assert!((after - before).abs() < 0.1, "{before} -> {after}");
+}

@@ -57,7 +57,11 @@ fn thrust_per_stage_isp_and_ignition_delay_act_on_the_engines() {
     ));
     let st1 = col(&stage, "thrust1_lbf");
     for k in (0..t.len()).filter(|&k| t[k] > 5.5) {
-        assert!(close(st1[k], 1.1 * thrust1[k], 1e-6 * thrust1[k]), "t = {}", t[k]);
+        assert!(
+            close(st1[k], 1.1 * thrust1[k], 1e-6 * thrust1[k]),
+            "t = {}",
+            t[k]
+        );
     }
     // Isp of slot 0 up 10 %: the two stage-1 engines burn the same thrust curve, so the mass
     // lost falls to (1/1.1 + 1) / 2 of nominal.
@@ -69,7 +73,11 @@ fn thrust_per_stage_isp_and_ignition_delay_act_on_the_engines() {
     let last = t.len() - 1;
     let ratio = (m[0] - m[last]) / (mass[0] - mass[last]);
     assert!(close(ratio, (1.0 / 1.1 + 1.0) / 2.0, 1e-6), "{ratio}");
-    assert_eq!(col(&isp, "thrust1_lbf"), thrust1, "Isp leaves the thrust alone");
+    assert_eq!(
+        col(&isp, "thrust1_lbf"),
+        thrust1,
+        "Isp leaves the thrust alone"
+    );
     // Ignition delay of stage 1: no thrust for 0.5 s after the command at 5 s.
     let delayed = flight(&fly12(
         "ignition_delay",
@@ -77,7 +85,10 @@ fn thrust_per_stage_isp_and_ignition_delay_act_on_the_engines() {
     ));
     let (td, d1) = (col(&delayed, "t_s"), col(&delayed, "thrust1_lbf"));
     let first_thrust = (0..td.len()).find(|&k| d1[k] > 0.0).map(|k| td[k]).unwrap();
-    let nominal_first = (0..t.len()).find(|&k| thrust1[k] > 0.0).map(|k| t[k]).unwrap();
+    let nominal_first = (0..t.len())
+        .find(|&k| thrust1[k] > 0.0)
+        .map(|k| t[k])
+        .unwrap();
     assert!(
         close(first_thrust - nominal_first, 0.5, 0.011),
         "{first_thrust} vs {nominal_first}"
@@ -89,10 +100,7 @@ fn misalignment_and_actuator_rate_act_on_the_gimbals() {
     let nominal = flight(&fly12("nominal_gimbals", &[]));
     let t = col(&nominal, "t_s");
     let mean_over = |v: &[f64]| {
-        let w: Vec<f64> = (0..t.len())
-            .filter(|&k| t[k] > 9.0)
-            .map(|k| v[k])
-            .collect();
+        let w: Vec<f64> = (0..t.len()).filter(|&k| t[k] > 9.0).map(|k| v[k]).collect();
         w.iter().sum::<f64>() / w.len() as f64
     };
     // A 0.01 rad (0.57 deg) yaw misalignment of slot 0: the loop trims the gimbals against it.
@@ -153,11 +161,27 @@ fn release_offsets_move_the_state_at_release() {
     let at0 = |ft: &FlightTable, c: &str| col(ft, c)[0];
     assert!(close(at0(&r, "alt_ft") - at0(&n, "alt_ft"), 1000.0, 1e-6));
     assert!(close(at0(&r, "vel_ft_s") - at0(&n, "vel_ft_s"), 50.0, 1e-6));
-    assert!(close(at0(&r, "heading_deg") - at0(&n, "heading_deg"), 10.0, 1e-6));
-    assert!(close(at0(&r, "gamma_deg") - at0(&n, "gamma_deg"), 2.0, 1e-6));
+    assert!(close(
+        at0(&r, "heading_deg") - at0(&n, "heading_deg"),
+        10.0,
+        1e-6
+    ));
+    assert!(close(
+        at0(&r, "gamma_deg") - at0(&n, "gamma_deg"),
+        2.0,
+        1e-6
+    ));
     // The body pitches with gamma and by the alpha offset: alpha up by 1 deg.
-    assert!(close(at0(&r, "theta_deg") - at0(&n, "theta_deg"), 3.0, 1e-6));
-    assert!(close(at0(&r, "alpha_deg") - at0(&n, "alpha_deg"), 1.0, 0.02));
+    assert!(close(
+        at0(&r, "theta_deg") - at0(&n, "theta_deg"),
+        3.0,
+        1e-6
+    ));
+    assert!(close(
+        at0(&r, "alpha_deg") - at0(&n, "alpha_deg"),
+        1.0,
+        0.02
+    ));
     assert!(close(at0(&r, "lat_deg") - at0(&n, "lat_deg"), 3.0, 1e-9));
     assert!(close(
         at0(&r, "q_deg_s") - at0(&n, "q_deg_s"),
@@ -190,7 +214,10 @@ fn fixed_sensor_biases_and_scale_factors_act_on_the_readings() {
 fn a_dispersion_out_of_range_is_refused_naming_its_key() {
     let out = out_dir("dispersion_keys", "refused");
     for (set, key) in [
-        ("plant.dispersions.isp_scale=[1.5, 1.0, 1.0]", "plant.dispersions.isp_scale[0]"),
+        (
+            "plant.dispersions.isp_scale=[1.5, 1.0, 1.0]",
+            "plant.dispersions.isp_scale[0]",
+        ),
         (
             "plant.dispersions.ignition_delay_s=[0.0, -1.0, 0.0]",
             "plant.dispersions.ignition_delay_s[1]",
@@ -203,7 +230,10 @@ fn a_dispersion_out_of_range_is_refused_naming_its_key() {
             "plant.sensors.gyro_scale_factor=[0.0, 0.0, 0.5]",
             "plant.sensors.gyro_scale_factor[2]",
         ),
-        ("plant.dispersions.density_scale=nan", "plant.dispersions.density_scale"),
+        (
+            "plant.dispersions.density_scale=nan",
+            "plant.dispersions.density_scale",
+        ),
     ] {
         let o = fly(&config("nominal_iox2.toml"), &out, &[set]);
         assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));

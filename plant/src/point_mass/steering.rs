@@ -10,7 +10,7 @@
 //! 6. stage 3: pitch attitude w.r.t. the local horizontal, continuous at the separation, then
 //!    `+ stage3_rate_deg_s * tau + stage3_quad_deg_s2 * tau^2` (slightly nose-down at the
 //!    end, as the seed's end states force);
-//! 7. after insertion: coast along the velocity.
+//! 7. after insertion: coast holding the attitude at cutoff (no step in the command).
 //!
 //! `theta` is the pitch Euler angle w.r.t. local NED (bank 0, yaw along the velocity), so
 //! `alpha = theta - gamma`.
@@ -150,12 +150,12 @@ pub fn theta_deg(
         };
         return gamma_deg + alpha;
     }
-    if t_s < f.insertion_s {
-        let tau = t_s - f.separation_s[1];
-        let th0 = latch
-            .theta_stage3_start_deg
-            .unwrap_or(gamma_deg + p.stage2_alpha_end_deg);
-        return th0 + p.stage3_rate_deg_s * tau + p.stage3_quad_deg_s2 * tau * tau;
-    }
-    gamma_deg
+    // Stage 3, and after insertion its attitude at cutoff held (a coasting vehicle holds its
+    // attitude; turning it to the velocity would put a ~17 deg step in the FSW's command at
+    // cutoff, which it would fly as a ramp over the last command interval of the burn).
+    let tau = t_s.min(f.insertion_s) - f.separation_s[1];
+    let th0 = latch
+        .theta_stage3_start_deg
+        .unwrap_or(gamma_deg + p.stage2_alpha_end_deg);
+    th0 + p.stage3_rate_deg_s * tau + p.stage3_quad_deg_s2 * tau * tau
 }
