@@ -332,6 +332,7 @@ pub fn faults_json(
         "fsw_detected": {
             "rejected_frames": facts.fsw_rejected_frames,
             "safe_mode_cycles": facts.safe_mode_cycles,
+            "safe_mode_entries": facts.safe_mode_entries,
             "peer_loss_safe_mode_entries": peer_loss_entries,
         },
     })

@@ -173,6 +173,13 @@ fn a_gyro_dropout_is_rejected_frame_by_frame_and_puts_the_fsw_in_safe_mode() {
             .unwrap()
             > 0
     );
+    // One entry, counted whatever its cause (bad frames here: no peer was lost).
+    assert_eq!(s["faults"]["fsw_detected"]["safe_mode_entries"], 1, "{err}");
+    assert_eq!(s["fsw_safe_mode_entries"], 1);
+    assert_eq!(
+        s["faults"]["fsw_detected"]["peer_loss_safe_mode_entries"],
+        0
+    );
     // An FSW that gave up control is the outcome loss_of_control (exit 5).
     assert_eq!(code, Some(5), "{err}");
     assert_eq!(s["outcome"], "loss_of_control");

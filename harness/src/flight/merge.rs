@@ -119,6 +119,9 @@ pub struct FlightFacts {
     pub max_qalpha_psf_deg: f64,
     pub fsw_rejected_frames: u64,
     pub safe_mode_cycles: u64,
+    /// Entries into safe mode, whatever their cause (bad frames, a lost peer, the ground):
+    /// recorded cycles in safe mode after one that was not (or as the first).
+    pub safe_mode_entries: u64,
     /// Of those, cycles in a safe mode the ground commanded and held (`[ros2] ground_commands`).
     pub ground_safe_mode_cycles: u64,
     pub final_t_s: f64,
@@ -277,6 +280,7 @@ pub fn merge_flight_tables(
         max_qalpha_psf_deg: 0.0,
         fsw_rejected_frames: 0,
         safe_mode_cycles: 0,
+        safe_mode_entries: 0,
         ground_safe_mode_cycles: 0,
         final_t_s: 0.0,
         final_alt_ft: 0.0,
@@ -298,6 +302,7 @@ pub fn merge_flight_tables(
         .map(|i| truth.col(&format!("vel_eci_ft_s.{i}")))
         .collect::<Result<_, _>>()?;
     let mut accepted_before = 0.0;
+    let mut was_safe = false;
     for (frow, &seq) in fsw.rows.iter().zip(cseqs) {
         // The FSW answers every frame it takes, rejected or not; its accepted count rises
         // on the rows of frames it accepted.
@@ -343,7 +348,10 @@ pub fn merge_flight_tables(
             facts.maxq_time_s = t;
         }
         facts.max_qalpha_psf_deg = facts.max_qalpha_psf_deg.max(trow[cqa]);
-        facts.safe_mode_cycles += (frow[csafe] != 0.0) as u64;
+        let safe = frow[csafe] != 0.0;
+        facts.safe_mode_entries += (safe && !was_safe) as u64;
+        was_safe = safe;
+        facts.safe_mode_cycles += safe as u64;
         facts.ground_safe_mode_cycles += (frow[csafe] != 0.0 && frow[cground_hold] != 0.0) as u64;
         if facts.insertion.is_none() && frow[ccut] != 0.0 {
             let p = [trow[pos[0]], trow[pos[1]], trow[pos[2]]];
@@ -430,6 +438,7 @@ pub fn summary_json(
             "plant": extra["plant"]["bus_rejected"],
         },
         "fsw_safe_mode_cycles": facts.safe_mode_cycles,
+        "fsw_safe_mode_entries": facts.safe_mode_entries,
         "fsw_ground_safe_mode_cycles": facts.ground_safe_mode_cycles,
         "flight_csv_rows": facts.rows,
         "record_mismatches": {
