@@ -370,6 +370,8 @@ pub enum CampaignError {
     OtherCampaign { dir: PathBuf, what: &'static str },
     #[error("{}: not a campaign directory (no campaign_spec.toml)", dir.display())]
     NotCampaign { dir: PathBuf },
+    #[error("--out {}: exists and is not a directory", path.display())]
+    OutNotDirectory { path: PathBuf },
     #[error("flight {flight}: the directories disagree on its result ({} and {})", a.display(), b.display())]
     MergeConflict { flight: u64, a: PathBuf, b: PathBuf },
     #[error("cannot start the async runtime: {0}")]
@@ -383,10 +385,16 @@ pub enum CampaignError {
 }
 
 impl CampaignError {
-    /// 2 for a refused spec (or its base config, or a draw out of range), 1 otherwise.
+    /// 2 for refused input (the spec, its base config, a draw out of range, a shard, a
+    /// directory of another campaign or not a campaign's), 1 otherwise (the campaign's own
+    /// files, the runtime).
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::SpecRead { .. }
+            Self::OtherCampaign { .. }
+            | Self::NotCampaign { .. }
+            | Self::OutNotDirectory { .. }
+            | Self::MergeConflict { .. }
+            | Self::SpecRead { .. }
             | Self::SpecParse { .. }
             | Self::SpecRange { .. }
             | Self::SpecKey { .. }

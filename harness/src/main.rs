@@ -27,7 +27,10 @@ Exit codes (summary.json `outcome`; harness/README.md, \"Outcomes\"):
      the flight first
   5  loss_of_control: the FSW was in safe mode the ground did not command (it gave up
      control: gimbals to the mount, RCS off)
-  6  ground_impact: the plant ended the flight below ground";
+  6  ground_impact: the plant ended the flight below ground
+  7  zulu campaign: every flight reported, a criterion of the spec not met (zulu
+     campaign gives 0 when every criterion is met, 1 when interrupted or flights are
+     missing, 2 for refused input; docs/campaigns.md)";
 
 #[derive(Parser)]
 #[command(
@@ -62,7 +65,8 @@ enum Cmd {
     /// Fly a Monte Carlo campaign (docs/campaigns.md): a base launch config and per key a
     /// distribution, N flights, a report (campaign.json, campaign.md, figures/). Resumes an
     /// interrupted campaign in the same --out. Exit: 0 every flight reported and every
-    /// criterion met, 1 interrupted or failed, 2 spec refused, 7 a criterion not met.
+    /// criterion met, 1 interrupted or failed, 2 input refused (spec, shard, another
+    /// campaign's directory), 7 a criterion not met.
     #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Campaign {
         #[command(subcommand)]

@@ -148,7 +148,7 @@ fn four_shards_merged_give_the_unsharded_report() {
         .arg(d.join("bad_merge"))
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("not the same campaign"), "{}", err(&o));
     // A merge of three of the four shards reports the missing flights and exits 1.
     let o = Command::new(zulu())
@@ -305,7 +305,7 @@ fn ctrl_c_stops_every_flight_cleanly_and_the_same_command_resumes() {
     // A different spec in the same directory is refused.
     let other = write_spec(&d.join("other"), 8, &duration(5.0));
     let o = campaign(&other, &out, &[]);
-    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("not the same campaign"), "{}", err(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -390,6 +390,22 @@ fn a_bad_spec_or_a_draw_out_of_range_is_refused_before_anything_flies() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("--shard"), "{}", err(&o));
+    // An --out that is a file, and a merge of a directory that is no campaign's.
+    let file = d.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let ok = write_spec(&d.join("ok"), 1, &duration(1.0));
+    let o = campaign(&ok, &file, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("is not a directory"), "{}", err(&o));
+    let o = Command::new(zulu())
+        .args(["campaign", "merge"])
+        .arg(&d)
+        .arg("--out")
+        .arg(d.join("m"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("not a campaign directory"), "{}", err(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
 

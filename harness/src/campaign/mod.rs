@@ -88,7 +88,7 @@ pub fn run<F: FswSection, P: Section>(
 ) -> Result<CampaignEnd, CampaignError> {
     let (spec, spec_text) = CampaignSpec::load(spec_file, opts.flights)?;
     let plan = Plan::make::<F, P>(spec.clone(), spec_file, spec_text.clone(), opts.shard)?;
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    out_dir(out)?;
     let spec_copy = out.join(SPEC_FILE);
     match std::fs::read_to_string(&spec_copy) {
         Ok(t) if t != spec_text => {
@@ -180,6 +180,16 @@ fn write_report(
         concurrency: 0,
         dir: dir.to_path_buf(),
     })
+}
+
+/// `out` made a directory (refused when it is a file).
+fn out_dir(out: &Path) -> Result<(), CampaignError> {
+    if out.exists() && !out.is_dir() {
+        return Err(CampaignError::OutNotDirectory {
+            path: out.to_path_buf(),
+        });
+    }
+    std::fs::create_dir_all(out).map_err(io(out))
 }
 
 /// The saturation limits of the vehicle the base config flies.
@@ -289,7 +299,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignEnd, CampaignError>
         file: dirs[0].join(SPEC_FILE),
         message: e.to_string(),
     })?;
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    out_dir(out)?;
     exec::write_atomic(&out.join(SPEC_FILE), &spec_text)?;
     let merged = RunRecord {
         shard: Shard::WHOLE,
