@@ -224,17 +224,19 @@ pub fn substep_frame(
 /// Thrust of the engine on `slot` at `t_s` (lbf, dispersion scale applied; 0 if unlit or cut
 /// off).
 pub fn engine_thrust_lbf(model: &Model, s: &PlantState, slot: usize, t_s: f64) -> f64 {
-    let (Some((_, e)), es) = (model.engine(s.stage, slot), &s.engines[slot]) else {
+    let (Some((owner, e)), es) = (model.engine(s.stage, slot), &s.engines[slot]) else {
         return 0.0;
     };
     match es.ignition_time_s {
         Some(t_ign) if !es.cut_off => {
             let d = &model.config.dispersions;
-            // A zero delay subtracts 0.0 and a unit scale multiplies by 1.0: exact, so the
-            // undispersed flight is bit for bit the flight before these keys existed.
-            let since_ignition_s = t_s - t_ign - d.ignition_delay_s[s.stage];
+            // Per stage by the engine's own stage (`owner`): the stage-2 engine lights before
+            // the stage-1 separation. A zero delay subtracts 0.0 and a unit scale multiplies
+            // by 1.0: exact, so the undispersed flight is bit for bit the flight before these
+            // keys existed.
+            let since_ignition_s = t_s - t_ign - d.ignition_delay_s[owner];
             let nominal = d.thrust_scale[slot]
-                * d.stage_thrust_scale[s.stage]
+                * d.stage_thrust_scale[owner]
                 * e.thrust.thrust_lbf(since_ignition_s);
             let faults = &model.config.faults;
             if faults.is_empty() {

@@ -428,6 +428,16 @@ fn nav_fields(f: &SensorFrame) -> [f64; 11] {
 /// `clean`, the frame as the sensors would give it without faults, computed by the caller
 /// only when [`needs_capture`] says so) and draws the bursts' noise.
 pub fn advance(faults: &[Fault], fs: &mut FaultState, t_s: f64, clean: Option<&SensorFrame>) {
+    // The navigation dropouts share one hold: captured when the first of them starts, kept
+    // while any is active, released when none is (one dropout's window never cancels
+    // another's).
+    if nav_dropout_active(faults, t_s) {
+        if let (true, Some(c)) = (fs.nav_hold[0].is_nan(), clean) {
+            fs.nav_hold = nav_fields(c);
+        }
+    } else {
+        fs.nav_hold = [f64::NAN; 11];
+    }
     for (i, f) in faults.iter().enumerate().take(MAX_FAULTS) {
         let on = f.active(t_s);
         match f {
@@ -438,19 +448,20 @@ pub fn advance(faults: &[Fault], fs: &mut FaultState, t_s: f64, clean: Option<&S
                     fs.hold[i] = channel.get(c);
                 }
             }
-            Fault::NavDropout { .. } => {
-                if !on {
-                    fs.nav_hold = [f64::NAN; 11];
-                } else if let (true, Some(c)) = (fs.nav_hold[0].is_nan(), clean) {
-                    fs.nav_hold = nav_fields(c);
-                }
-            }
             Fault::SensorNoiseBurst { sigma, .. } => {
                 fs.burst[i] = if on { sigma * fs.rng.gaussian() } else { 0.0 };
             }
             _ => {}
         }
     }
+}
+
+/// Whether a navigation dropout acts at `t_s`.
+fn nav_dropout_active(faults: &[Fault], t_s: f64) -> bool {
+    faults
+        .iter()
+        .take(MAX_FAULTS)
+        .any(|f| matches!(f, Fault::NavDropout { .. }) && f.active(t_s))
 }
 
 /// Whether a fault active at `t_s` has yet to capture its held value.
@@ -663,6 +674,30 @@ mod tests {
         after.nav_alt_ft = 9000.0;
         apply_to_sensors(&faults, &fs, 2.0, &mut after);
         assert_eq!(after.nav_alt_ft, 9000.0);
+    }
+
+    #[test]
+    fn a_second_navigation_dropout_does_not_cancel_the_first() {
+        let faults = vec![
+            Fault::NavDropout {
+                start_s: 1.0,
+                duration_s: 2.0,
+            },
+            Fault::NavDropout {
+                start_s: 10.0,
+                duration_s: 1.0,
+            },
+        ];
+        let mut fs = FaultState::new(2);
+        let clean = frame();
+        advance(&faults, &mut fs, 1.0, Some(&clean));
+        let mut moved = clean;
+        moved.nav_alt_ft = 7000.0;
+        // Inside the first window (the second not yet started): still the first value.
+        advance(&faults, &mut fs, 2.0, Some(&moved));
+        let mut f = moved;
+        apply_to_sensors(&faults, &fs, 2.0, &mut f);
+        assert_eq!(f.nav_alt_ft, 5000.0);
     }
 
     #[test]

@@ -463,3 +463,31 @@ fn a_campaign_sweeps_faults_like_any_other_key() {
     assert_eq!(drawn["value"][0]["kind"], "engine_out");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A flight that fails to run (here: a real-time flight whose 1 us compute budget breaks)
+/// is recorded `aborted` with what zulu fly said, the campaign goes on, and the report names
+/// no directory (a merged report is byte for byte the unsharded one).
+#[test]
+fn a_failed_flight_is_recorded_with_its_cause_and_the_report_names_no_directory() {
+    let d = out_dir("campaign", "aborted");
+    let extra = format!(
+        "{}[[disperse]]\nkey = \"run.mode\"\ndist = \"list\"\nvalues = [\"realtime\"]\n\
+         [[disperse]]\nkey = \"timing.compute_budget_us\"\ndist = \"list\"\nvalues = [1.0]\n",
+        duration(1.0)
+    );
+    let spec = write_spec(&d, 1, &extra);
+    let out = d.join("c");
+    let o = campaign(&spec, &out, &[]);
+    assert_eq!(o.status.code(), Some(7), "{}", err(&o));
+    assert!(err(&o).contains("one at a time"), "{}", err(&o));
+    let r = json(&out.join("flights/000000/result.json"));
+    assert_eq!(r["outcome"], "aborted", "{r}");
+    let why = r["error"].as_str().unwrap();
+    assert!(why.contains("budget"), "{why}");
+    // The failed flight keeps its records.
+    assert!(out.join("flights/000000/flight.csv").is_file());
+    let report = std::fs::read_to_string(out.join("campaign.json")).unwrap();
+    assert!(report.contains("flights/000000"), "{report}");
+    assert!(!report.contains(d.to_str().unwrap()), "{report}");
+    let _ = std::fs::remove_dir_all(&d);
+}

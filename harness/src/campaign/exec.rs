@@ -60,27 +60,29 @@ pub fn refly_command(index: u64) -> String {
     format!("zulu fly flights/{d}/{FLIGHT_CONFIG} --out refly/{d}")
 }
 
-/// Flight `p`'s directory under `dir`, and whether it is done already: its `result.json` is
-/// there and its `flight.toml` is the plan's (else an earlier campaign's flight: refused).
+/// Whether flight `p` is done already in `dir`: its `result.json` is there and reads back,
+/// and its `flight.toml` is the plan's (else an earlier campaign's flight: refused). A flight
+/// without a result is flown again, whatever its directory holds.
 pub fn done_result(dir: &Path, p: &FlightPlan) -> Result<Option<FlightResult>, CampaignError> {
     let fdir = dir.join("flights").join(flight_dir_name(p.index));
-    let cfg = fdir.join(FLIGHT_CONFIG);
-    match std::fs::read_to_string(&cfg) {
-        Ok(text) if text != p.config_text => {
-            return Err(CampaignError::OtherCampaign {
-                dir: fdir,
-                what: "flight.toml",
-            })
-        }
-        Ok(_) => {}
-        Err(_) => return Ok(None),
-    }
-    let path = fdir.join(RESULT_FILE);
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    let Ok(text) = std::fs::read_to_string(fdir.join(RESULT_FILE)) else {
         return Ok(None);
     };
     // A result that does not read back (a torn write) is flown again.
-    Ok(serde_json::from_str(&text).ok())
+    let Ok(result) = serde_json::from_str::<FlightResult>(&text) else {
+        return Ok(None);
+    };
+    if std::fs::read_to_string(fdir.join(FLIGHT_CONFIG))
+        .ok()
+        .as_deref()
+        != Some(p.config_text.as_str())
+    {
+        return Err(CampaignError::OtherCampaign {
+            dir: fdir,
+            what: "flight.toml",
+        });
+    }
+    Ok(Some(result))
 }
 
 pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CampaignError + '_ {
@@ -231,7 +233,7 @@ async fn fly_one(
     std::fs::create_dir_all(&fdir).map_err(io(&fdir))?;
     let _ = std::fs::remove_file(fdir.join(RESULT_FILE));
     let cfg = fdir.join(FLIGHT_CONFIG);
-    std::fs::write(&cfg, &p.config_text).map_err(io(&cfg))?;
+    write_atomic(&cfg, &p.config_text)?;
     let log_path = fdir.join("zulu.log");
     let log = std::fs::File::create(&log_path).map_err(io(&log_path))?;
     let log2 = log.try_clone().map_err(io(&log_path))?;
@@ -266,8 +268,14 @@ async fn fly_one(
     let status = tokio::select! {
         s = child.wait() => s.ok(),
         _ = tokio::time::sleep(opts.flight_timeout) => {
-            timed_out = true;
-            stop_child(&mut child).await
+            // A child that ended as the timer fired has finished, not timed out.
+            match child.try_wait() {
+                Ok(Some(s)) => Some(s),
+                _ => {
+                    timed_out = true;
+                    stop_child(&mut child).await
+                }
+            }
         }
         _ = stop.wait_for(|s| *s) => {
             stop_child(&mut child).await;
@@ -275,8 +283,8 @@ async fn fly_one(
         }
     };
     let wall_time_s = t0.elapsed().as_secs_f64();
-    // A Ctrl-C at the terminal reaches the children too: a flight that ended while the
-    // campaign stops is not a result.
+    // A flight that ended while the campaign stops (its stop signal raced the child's exit)
+    // is not a result: it is flown again on resume.
     if *stop.borrow() {
         return Ok(None);
     }
@@ -310,7 +318,11 @@ async fn fly_one(
                 opts.flight_timeout.as_secs_f64()
             )
         } else {
-            last_lines(&log_path, 3)
+            // Relative to the campaign directory: a report never names where it was flown.
+            last_lines(&log_path, 3).replace(
+                &fdir.display().to_string(),
+                &format!("flights/{}", flight_dir_name(p.index)),
+            )
         }
     });
     let r = FlightResult {

@@ -300,6 +300,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignEnd, CampaignError>
         message: e.to_string(),
     })?;
     out_dir(out)?;
+    match std::fs::read_to_string(out.join(SPEC_FILE)) {
+        Ok(t) if t != spec_text => {
+            return Err(CampaignError::OtherCampaign {
+                dir: out.to_path_buf(),
+                what: SPEC_FILE,
+            })
+        }
+        _ => {}
+    }
     exec::write_atomic(&out.join(SPEC_FILE), &spec_text)?;
     let merged = RunRecord {
         shard: Shard::WHOLE,
@@ -314,13 +323,37 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignEnd, CampaignError>
     for (i, (_, src)) in &found {
         let dst = out.join("flights").join(flight_dir_name(*i));
         std::fs::create_dir_all(&dst).map_err(io(&dst))?;
+        // A shard merged into itself (under any spelling of its path) keeps its files: a
+        // copy of a file onto itself would empty it.
+        let same_dir = match (src.canonicalize(), dst.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        };
+        if same_dir {
+            continue;
+        }
         for f in MERGED_FILES {
             let from = src.join(f);
-            if from.exists() && src != &dst {
+            if from.exists() {
                 std::fs::copy(&from, dst.join(f)).map_err(io(&from))?;
             }
         }
     }
+    // The flights the shards hold, nothing else a reused --out may hold.
     let planned: Vec<u64> = (0..merged.flights).collect();
-    write_report(out, &merged, &planned, &spec.criteria)
+    let results: Vec<FlightResult> = found.into_values().map(|(r, _)| r).collect();
+    let report = report::build(
+        &merged.base,
+        merged.master_seed,
+        &planned,
+        &results,
+        &spec.criteria,
+    );
+    report::write(out, &report, &results)?;
+    Ok(CampaignEnd {
+        report,
+        exec: None,
+        concurrency: 0,
+        dir: out.to_path_buf(),
+    })
 }

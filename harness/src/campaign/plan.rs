@@ -197,14 +197,11 @@ fn set_value(
     }
 }
 
-/// The base config resolved, as TOML text.
-pub fn resolve_base<F: FswSection, P: Section>(
-    base: &Path,
-) -> Result<(LaunchConfig<F, P>, String), CampaignError> {
+/// The base config resolved (every key), as TOML text.
+pub fn resolve_base<F: FswSection, P: Section>(base: &Path) -> Result<String, CampaignError> {
     let cfg =
         LaunchConfig::<F, P>::load(base, &[]).map_err(|e| CampaignError::Base(Box::new(e)))?;
-    let text = cfg.to_toml();
-    Ok((cfg, text))
+    Ok(cfg.to_toml())
 }
 
 /// The name of flight `index`'s directory under `flights/`.
@@ -223,7 +220,7 @@ impl Plan {
         shard: Shard,
     ) -> Result<Self, CampaignError> {
         let base_path = spec.base_path(spec_file);
-        let (base_cfg, base_text) = resolve_base::<F, P>(&base_path)?;
+        let base_text = resolve_base::<F, P>(&base_path)?;
         let mut base: toml::Table =
             toml::from_str(&base_text).map_err(CampaignError::BaseReparse)?;
         // Every flight gets a prefix of its own: concurrent flights never share shared memory.
@@ -289,6 +286,7 @@ impl Plan {
         }
         let flights_dir = PathBuf::from("flights");
         let mut flights = Vec::new();
+        let (mut any_realtime, mut any_ros2) = (false, false);
         for index in (0..spec.flights).filter(|i| shard.holds(*i)) {
             let mut table = base.clone();
             let mut inputs = Vec::with_capacity(spec.dispersions.len());
@@ -313,7 +311,7 @@ impl Plan {
             let name = flights_dir
                 .join(flight_dir_name(index))
                 .join(super::exec::FLIGHT_CONFIG);
-            LaunchConfig::<F, P>::parse(&config_text, &name, &[]).map_err(|source| {
+            let cfg = LaunchConfig::<F, P>::parse(&config_text, &name, &[]).map_err(|source| {
                 CampaignError::FlightConfig {
                     flight: index,
                     inputs: inputs
@@ -324,6 +322,10 @@ impl Plan {
                     source: Box::new(source),
                 }
             })?;
+            any_realtime |= cfg.run.mode == Mode::Realtime;
+            any_ros2 |= cfg.run.transport == Transport::Ros2
+                || cfg.ros2.monitor
+                || cfg.ros2.ground_commands;
             flights.push(FlightPlan {
                 index,
                 inputs,
@@ -331,15 +333,13 @@ impl Plan {
             });
         }
         let cpus = std::thread::available_parallelism().map_or(1, usize::from);
-        let joins_ros2 = base_cfg.run.transport == Transport::Ros2
-            || base_cfg.ros2.monitor
-            || base_cfg.ros2.ground_commands;
-        let (concurrency, concurrency_note) = if base_cfg.run.mode == Mode::Realtime {
+        // By what the flights fly (a dispersed key may make one real time or put it on ROS 2).
+        let (concurrency, concurrency_note) = if any_realtime {
             (
                 1,
                 Some("real-time flights hold their pinned cores: one at a time".to_string()),
             )
-        } else if joins_ros2 {
+        } else if any_ros2 {
             (
                 1,
                 Some("flights that join ROS 2 share one DDS domain: one at a time".to_string()),
