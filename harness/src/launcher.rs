@@ -938,7 +938,7 @@ pub fn fly_with<F: FswSection, P: Section>(
                 "completed": false,
                 "end_reason": ending,
                 "error": crate::error::join(&problems),
-                "run": {"plant": plant_json, "fsw": fsw_json, "wall_time_s": wall_time_s},
+                "run": {"plant": plant_json, "fsw": fsw_json, "wall_time_s": wall_time_s, "prefix": prefix.as_str()},
                 "config": serde_json::to_value(&cfg).unwrap_or(serde_json::Value::Null),
                 "git_commit": git_commit(),
             });

@@ -206,7 +206,10 @@ fn alive(pid: i64) -> bool {
 /// Every `plant` and `fsw` pid the flights of `dir` recorded.
 fn flight_pids(dir: &Path) -> Vec<i64> {
     let mut pids = Vec::new();
-    for e in std::fs::read_dir(dir.join("flights")).unwrap() {
+    let Ok(entries) = std::fs::read_dir(dir.join("flights")) else {
+        return pids;
+    };
+    for e in entries {
         let p = e.unwrap().path().join("pids.json");
         if let Ok(t) = std::fs::read_to_string(&p) {
             let v: serde_json::Value = serde_json::from_str(&t).unwrap();
@@ -489,5 +492,74 @@ fn a_failed_flight_is_recorded_with_its_cause_and_the_report_names_no_directory(
     let report = std::fs::read_to_string(out.join("campaign.json")).unwrap();
     assert!(report.contains("flights/000000"), "{report}");
     assert!(!report.contains(d.to_str().unwrap()), "{report}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A campaign killed outright (SIGKILL: no handler runs) leaves no flight behind: each
+/// `zulu fly` child gets its parent-death signal and stops its processes as on Ctrl-C.
+#[test]
+fn a_killed_campaign_leaves_no_process_and_no_shared_memory() {
+    let d = out_dir("campaign", "sigkill");
+    let extra = format!(
+        "{}[[disperse]]\nkey = \"run.lockstep_speedup_max\"\ndist = \"list\"\nvalues = [10.0]\n",
+        duration(60.0)
+    );
+    let spec = write_spec(&d, 4, &extra);
+    let out = d.join("c");
+    let mut child = Command::new(zulu())
+        .arg("campaign")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Until both running flights have started their processes.
+    let t0 = Instant::now();
+    while flight_pids(&out).len() < 4 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the flights did not start"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let pids = flight_pids(&out);
+    let t1 = Instant::now();
+    while pids.iter().any(|p| alive(*p)) {
+        assert!(
+            t1.elapsed() < Duration::from_secs(30),
+            "processes of the killed campaign's flights still run: {pids:?}"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // Each stopped `zulu fly` writes its summary (with its iceoryx2 prefix) as it ends.
+    let started: Vec<PathBuf> = std::fs::read_dir(out.join("flights"))
+        .unwrap()
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.join("pids.json").exists())
+        .collect();
+    let read_prefixes = || -> Vec<String> {
+        started
+            .iter()
+            .filter_map(|p| {
+                let s = std::fs::read_to_string(p.join("summary.json")).ok()?;
+                let v: serde_json::Value = serde_json::from_str(&s).ok()?;
+                v["run"]["prefix"].as_str().map(str::to_string)
+            })
+            .collect()
+    };
+    let mut prefixes = read_prefixes();
+    while prefixes.len() < started.len() {
+        assert!(
+            t1.elapsed() < Duration::from_secs(60),
+            "the stopped flights wrote no summary"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+        prefixes = read_prefixes();
+    }
+    assert!(shm_left(&prefixes).is_empty(), "{:?}", shm_left(&prefixes));
+    assert!(!out.join("flights/000000/result.json").exists());
     let _ = std::fs::remove_dir_all(&d);
 }

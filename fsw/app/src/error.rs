@@ -18,6 +18,9 @@ pub enum FswAppError {
     /// `why`: empty, or why no peer could be pinned ([`zulu_bus::unpinned_why`]).
     #[error("fsw: the plant did not connect within {timeout_s:.1} s{why}")]
     NotConnected { timeout_s: f64, why: String },
+    /// A stop signal ended the start-up handshake (not a timeout).
+    #[error("fsw: {reason} before the plant connected")]
+    StoppedBeforeConnect { reason: String },
     #[error("fsw: event log: {0}")]
     EventLog(#[source] io::Error),
     #[error("fsw: cannot record {what} into {}: {source}", dir.display())]

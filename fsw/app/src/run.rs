@@ -105,6 +105,11 @@ pub(crate) fn set_up<'a, N: BusNode, F: FlightComputer>(
     // (the only ones obeyed from now on: "Peers" in the zulu_bus docs).
     let deadline = clock.now_ns() + lc.connect_timeout_ns;
     if handshake(clock, deadline, || ep.connect().then_some(())).is_none() {
+        if zulu_runtime::stop_requested() {
+            return Err(FswAppError::StoppedBeforeConnect {
+                reason: zulu_runtime::stop_reason(),
+            });
+        }
         return Err(FswAppError::NotConnected {
             timeout_s: lc.connect_timeout_ns as f64 * 1e-9,
             why: ep.unpinned_why(),

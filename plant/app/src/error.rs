@@ -18,6 +18,9 @@ pub enum PlantAppError {
     /// `why`: empty, or why no peer could be pinned ([`zulu_bus::unpinned_why`]).
     #[error("plant: the FSW did not connect within {timeout_s:.1} s{why}")]
     NotConnected { timeout_s: f64, why: String },
+    /// A stop signal ended the start-up handshake (not a timeout).
+    #[error("plant: {reason} before the FSW connected")]
+    StoppedBeforeConnect { reason: String },
     #[error("plant: event log: {0}")]
     EventLog(#[source] io::Error),
     #[error("plant: cannot record {what} into {}: {source}", dir.display())]
