@@ -206,17 +206,33 @@ fn alive(pid: i64) -> bool {
 /// Every `plant` and `fsw` pid the flights of `dir` recorded.
 fn flight_pids(dir: &Path) -> Vec<i64> {
     let mut pids = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir.join("flights")) else {
-        return pids;
-    };
-    for e in entries {
-        let p = e.unwrap().path().join("pids.json");
-        if let Ok(t) = std::fs::read_to_string(&p) {
+    for f in flight_dirs(dir) {
+        if let Ok(t) = std::fs::read_to_string(f.join("pids.json")) {
             let v: serde_json::Value = serde_json::from_str(&t).unwrap();
             pids.extend(["plant", "fsw"].iter().filter_map(|k| v[k].as_i64()));
         }
     }
     pids
+}
+
+/// The iceoryx2 prefixes the summaries of `flight_dirs` name (a flight without a summary
+/// yet names none).
+fn summary_prefixes(flight_dirs: &[PathBuf]) -> Vec<String> {
+    flight_dirs
+        .iter()
+        .filter_map(|p| {
+            let s = std::fs::read_to_string(p.join("summary.json")).ok()?;
+            let v: serde_json::Value = serde_json::from_str(&s).ok()?;
+            v["run"]["prefix"].as_str().map(str::to_string)
+        })
+        .collect()
+}
+
+/// The flight directories of the campaign in `dir`.
+fn flight_dirs(dir: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(dir.join("flights"))
+        .map(|rd| rd.filter_map(|e| Some(e.ok()?.path())).collect())
+        .unwrap_or_default()
 }
 
 /// Entries of /dev/shm (and iceoryx2's directory in it) naming one of `prefixes`.
@@ -287,14 +303,7 @@ fn ctrl_c_stops_every_flight_cleanly_and_the_same_command_resumes() {
     for p in &pids {
         assert!(!alive(*p), "process {p} of a stopped flight still runs");
     }
-    let prefixes: Vec<String> = std::fs::read_dir(out.join("flights"))
-        .unwrap()
-        .filter_map(|e| {
-            let s = std::fs::read_to_string(e.ok()?.path().join("summary.json")).ok()?;
-            let v: serde_json::Value = serde_json::from_str(&s).ok()?;
-            v["run"]["prefix"].as_str().map(str::to_string)
-        })
-        .collect();
+    let prefixes = summary_prefixes(&flight_dirs(&out));
     assert!(shm_left(&prefixes).is_empty(), "{:?}", shm_left(&prefixes));
     let before = json(&first);
     // The same command flies only the flights left.
@@ -535,29 +544,18 @@ fn a_killed_campaign_leaves_no_process_and_no_shared_memory() {
         std::thread::sleep(Duration::from_millis(50));
     }
     // Each stopped `zulu fly` writes its summary (with its iceoryx2 prefix) as it ends.
-    let started: Vec<PathBuf> = std::fs::read_dir(out.join("flights"))
-        .unwrap()
-        .filter_map(|e| Some(e.ok()?.path()))
+    let started: Vec<PathBuf> = flight_dirs(&out)
+        .into_iter()
         .filter(|p| p.join("pids.json").exists())
         .collect();
-    let read_prefixes = || -> Vec<String> {
-        started
-            .iter()
-            .filter_map(|p| {
-                let s = std::fs::read_to_string(p.join("summary.json")).ok()?;
-                let v: serde_json::Value = serde_json::from_str(&s).ok()?;
-                v["run"]["prefix"].as_str().map(str::to_string)
-            })
-            .collect()
-    };
-    let mut prefixes = read_prefixes();
+    let mut prefixes = summary_prefixes(&started);
     while prefixes.len() < started.len() {
         assert!(
             t1.elapsed() < Duration::from_secs(60),
             "the stopped flights wrote no summary"
         );
         std::thread::sleep(Duration::from_millis(50));
-        prefixes = read_prefixes();
+        prefixes = summary_prefixes(&started);
     }
     assert!(shm_left(&prefixes).is_empty(), "{:?}", shm_left(&prefixes));
     assert!(!out.join("flights/000000/result.json").exists());

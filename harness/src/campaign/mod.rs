@@ -88,30 +88,13 @@ pub fn run<F: FswSection, P: Section>(
 ) -> Result<CampaignEnd, CampaignError> {
     let (spec, spec_text) = CampaignSpec::load(spec_file, opts.flights)?;
     let plan = Plan::make::<F, P>(spec.clone(), spec_file, spec_text.clone(), opts.shard)?;
-    out_dir(out)?;
-    let spec_copy = out.join(SPEC_FILE);
-    match std::fs::read_to_string(&spec_copy) {
-        Ok(t) if t != spec_text => {
-            return Err(CampaignError::OtherCampaign {
-                dir: out.to_path_buf(),
-                what: SPEC_FILE,
-            })
-        }
-        Ok(_) => {}
-        Err(_) => exec::write_atomic(&spec_copy, &spec_text)?,
-    }
     let record = RunRecord {
         flights: spec.flights,
         shard: opts.shard,
         base: spec.base.display().to_string(),
         master_seed: spec.master_seed,
     };
-    let run_path = out.join(RUN_FILE);
-    let text = serde_json::to_string_pretty(&record).map_err(|source| CampaignError::Json {
-        path: run_path.clone(),
-        source,
-    })?;
-    exec::write_atomic(&run_path, &text)?;
+    claim_dir(out, &spec_text, &record)?;
     let mut todo = Vec::new();
     let mut done = 0;
     for p in &plan.flights {
@@ -152,28 +135,24 @@ pub fn run<F: FswSection, P: Section>(
     };
     let rep = exec::fly_all(out, batch, &exec_opts)?;
     let planned: Vec<u64> = plan.flights.iter().map(|p| p.index).collect();
-    let mut end = write_report(out, &record, &planned, &spec.criteria)?;
+    let results = read_results(out, &planned)?;
+    let mut end = write_report(out, &record, &planned, &results, &spec.criteria)?;
     end.exec = Some(rep);
     end.concurrency = concurrency;
     Ok(end)
 }
 
-/// The report of the flights `planned` that `dir` holds, written into `dir`.
+/// The report of `results` (rows read back from `result.json` files) of the flights
+/// `planned`, written into `dir`.
 fn write_report(
     dir: &Path,
     record: &RunRecord,
     planned: &[u64],
+    results: &[FlightResult],
     criteria: &spec::Criteria,
 ) -> Result<CampaignEnd, CampaignError> {
-    let results = read_results(dir, planned)?;
-    let report = report::build(
-        &record.base,
-        record.master_seed,
-        planned,
-        &results,
-        criteria,
-    );
-    report::write(dir, &report, &results)?;
+    let report = report::build(&record.base, record.master_seed, planned, results, criteria);
+    report::write(dir, &report, results)?;
     Ok(CampaignEnd {
         report,
         exec: None,
@@ -182,14 +161,32 @@ fn write_report(
     })
 }
 
-/// `out` made a directory (refused when it is a file).
-fn out_dir(out: &Path) -> Result<(), CampaignError> {
+/// Makes `out` this campaign's directory: a directory (refused when it is a file), holding
+/// the spec text (refused when it holds another spec's) and `record`.
+fn claim_dir(out: &Path, spec_text: &str, record: &RunRecord) -> Result<(), CampaignError> {
     if out.exists() && !out.is_dir() {
         return Err(CampaignError::OutNotDirectory {
             path: out.to_path_buf(),
         });
     }
-    std::fs::create_dir_all(out).map_err(io(out))
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    let spec_copy = out.join(SPEC_FILE);
+    match std::fs::read_to_string(&spec_copy) {
+        Ok(t) if t != spec_text => {
+            return Err(CampaignError::OtherCampaign {
+                dir: out.to_path_buf(),
+                what: SPEC_FILE,
+            })
+        }
+        Ok(_) => {}
+        Err(_) => exec::write_atomic(&spec_copy, spec_text)?,
+    }
+    let run_path = out.join(RUN_FILE);
+    let text = serde_json::to_string_pretty(record).map_err(|source| CampaignError::Json {
+        path: run_path.clone(),
+        source,
+    })?;
+    exec::write_atomic(&run_path, &text)
 }
 
 /// The saturation limits of the vehicle the base config flies.
@@ -299,27 +296,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignEnd, CampaignError>
         file: dirs[0].join(SPEC_FILE),
         message: e.to_string(),
     })?;
-    out_dir(out)?;
-    match std::fs::read_to_string(out.join(SPEC_FILE)) {
-        Ok(t) if t != spec_text => {
-            return Err(CampaignError::OtherCampaign {
-                dir: out.to_path_buf(),
-                what: SPEC_FILE,
-            })
-        }
-        _ => {}
-    }
-    exec::write_atomic(&out.join(SPEC_FILE), &spec_text)?;
     let merged = RunRecord {
         shard: Shard::WHOLE,
         ..record
     };
-    let run_path = out.join(RUN_FILE);
-    let text = serde_json::to_string_pretty(&merged).map_err(|source| CampaignError::Json {
-        path: run_path.clone(),
-        source,
-    })?;
-    exec::write_atomic(&run_path, &text)?;
+    claim_dir(out, &spec_text, &merged)?;
     for (i, (_, src)) in &found {
         let dst = out.join("flights").join(flight_dir_name(*i));
         std::fs::create_dir_all(&dst).map_err(io(&dst))?;
@@ -342,18 +323,5 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignEnd, CampaignError>
     // The flights the shards hold, nothing else a reused --out may hold.
     let planned: Vec<u64> = (0..merged.flights).collect();
     let results: Vec<FlightResult> = found.into_values().map(|(r, _)| r).collect();
-    let report = report::build(
-        &merged.base,
-        merged.master_seed,
-        &planned,
-        &results,
-        &spec.criteria,
-    );
-    report::write(out, &report, &results)?;
-    Ok(CampaignEnd {
-        report,
-        exec: None,
-        concurrency: 0,
-        dir: out.to_path_buf(),
-    })
+    write_report(out, &merged, &planned, &results, &spec.criteria)
 }
